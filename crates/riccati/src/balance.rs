@@ -1,0 +1,140 @@
+//! Balancing by diagonal similarity with powers of two (Parlett & Reinsch, Numer. Math. 13,
+//! 1969; LAPACK dgebal without permutations), and its symplectic variant for Hamiltonian
+//! matrices (Benner, "Symplectic balancing of Hamiltonian matrices", SISC 22, 2001).
+//!
+//! Powers of two make the scaling exact in floating point; it only changes how rounding
+//! errors are distributed, which for badly scaled matrices is the difference between an
+//! accurate eigenvalue computation and a meaningless one.
+
+use crate::{check, Result};
+use faer::{Mat, MatRef};
+
+/// The result of [`balance`]: `A_bal = D⁻¹·A·D` with `D = diag(scale)`.
+#[derive(Clone, Debug)]
+pub struct Balanced {
+    /// The diagonal of D (powers of two).
+    pub scale: Vec<f64>,
+    /// The balanced matrix D⁻¹·A·D.
+    pub a: Mat<f64>,
+}
+
+const RADIX: f64 = 2.0;
+const FACTOR: f64 = 0.95;
+/// Sweeps over all indices; balancing converges in a handful, this is only a safeguard.
+const MAX_SWEEPS: usize = 100;
+
+/// Balances a square matrix: finds a diagonal D of powers of two such that the rows and
+/// columns of `D⁻¹·A·D` have comparable norms (off-diagonal 2-norms within a factor of 2).
+///
+/// # Errors
+/// [`crate::Error::NotSquare`], [`crate::Error::NonFinite`].
+pub fn balance(a: MatRef<'_, f64>) -> Result<Balanced> {
+    let n = check::square("A", a)?;
+    check::finite("A", a)?;
+    let mut m = a.to_owned();
+    let mut scale = vec![1.0; n];
+    for _ in 0..MAX_SWEEPS {
+        let mut changed = false;
+        for i in 0..n {
+            let (mut c, mut r) = (0.0f64, 0.0f64);
+            for k in 0..n {
+                if k != i {
+                    c += m[(k, i)] * m[(k, i)];
+                    r += m[(i, k)] * m[(i, k)];
+                }
+            }
+            if let Some(f) = balancing_factor(c.sqrt(), r.sqrt(), scale[i]) {
+                scale[i] *= f;
+                for k in 0..n {
+                    m[(i, k)] /= f;
+                    m[(k, i)] *= f;
+                }
+                changed = true;
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    Ok(Balanced { scale, a: m })
+}
+
+/// The power-of-two factor f that balances column norm c·f against row norm r/f, or
+/// `None` when the index is already balanced (no worthwhile reduction of c + r) or the
+/// factor would over/underflow the accumulated scale.
+pub(crate) fn balancing_factor(c: f64, r: f64, current: f64) -> Option<f64> {
+    if c == 0.0 || r == 0.0 || !c.is_finite() || !r.is_finite() {
+        return None;
+    }
+    let sfmin = f64::MIN_POSITIVE / f64::EPSILON;
+    let sfmax = 1.0 / sfmin;
+    let s = c + r;
+    let (mut c, mut r, mut f) = (c, r, 1.0f64);
+    let mut g = r / RADIX;
+    while c < g && f < sfmax && c < sfmax && r > sfmin {
+        f *= RADIX;
+        c *= RADIX;
+        r /= RADIX;
+        g /= RADIX;
+    }
+    g = c / RADIX;
+    while g >= r && f > sfmin && r < sfmax && c > sfmin {
+        f /= RADIX;
+        c /= RADIX;
+        g /= RADIX;
+        r *= RADIX;
+    }
+    if c + r >= FACTOR * s || f == 1.0 {
+        return None;
+    }
+    if (f < 1.0 && current < 1.0 && f * current <= sfmin)
+        || (f > 1.0 && current > 1.0 && current >= sfmax / f)
+    {
+        return None;
+    }
+    Some(f)
+}
+
+/// Symplectic balancing of the Hamiltonian `[A, −G; −Q, −Aᵀ]` through its blocks: a
+/// diagonal D (powers of two) with `T = diag(D, D⁻¹)`, so that `T⁻¹·H·T` is the Hamiltonian
+/// of `(D⁻¹AD, D⁻¹GD⁻¹, DQD)`. Overwrites a, g, q and returns the diagonal of D. The
+/// Riccati solution transforms as `X = D⁻¹·X_bal·D⁻¹`.
+pub(crate) fn balance_hamiltonian(
+    a: &mut Mat<f64>,
+    g: &mut Mat<f64>,
+    q: &mut Mat<f64>,
+) -> Vec<f64> {
+    let n = a.nrows();
+    let mut d = vec![1.0; n];
+    for _ in 0..MAX_SWEEPS {
+        let mut changed = false;
+        for i in 0..n {
+            // Column i and row n+i of H grow with d_i; row i and column n+i shrink.
+            let (mut c, mut r) = (0.0f64, 0.0f64);
+            for k in 0..n {
+                if k != i {
+                    c += a[(k, i)] * a[(k, i)];
+                    r += a[(i, k)] * a[(i, k)];
+                }
+                c += q[(k, i)] * q[(k, i)];
+                r += g[(i, k)] * g[(i, k)];
+            }
+            if let Some(f) = balancing_factor(c.sqrt(), r.sqrt(), d[i]) {
+                d[i] *= f;
+                for k in 0..n {
+                    a[(i, k)] /= f;
+                    a[(k, i)] *= f;
+                    g[(i, k)] /= f;
+                    g[(k, i)] /= f;
+                    q[(i, k)] *= f;
+                    q[(k, i)] *= f;
+                }
+                changed = true;
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    d
+}

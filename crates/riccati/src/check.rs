@@ -1,0 +1,85 @@
+//! Input validation shared by the solvers: shapes, finiteness, symmetry.
+
+use crate::{Error, Result};
+use faer::{Mat, MatRef};
+
+pub(crate) fn square(name: &'static str, m: MatRef<'_, f64>) -> Result<usize> {
+    if m.nrows() != m.ncols() {
+        return Err(Error::NotSquare {
+            name,
+            nrows: m.nrows(),
+            ncols: m.ncols(),
+        });
+    }
+    Ok(m.nrows())
+}
+
+pub(crate) fn dims(name: &'static str, m: MatRef<'_, f64>, rows: usize, cols: usize) -> Result<()> {
+    if m.nrows() != rows || m.ncols() != cols {
+        return Err(Error::DimensionMismatch {
+            name,
+            got_rows: m.nrows(),
+            got_cols: m.ncols(),
+            want_rows: rows,
+            want_cols: cols,
+        });
+    }
+    Ok(())
+}
+
+pub(crate) fn finite(name: &'static str, m: MatRef<'_, f64>) -> Result<()> {
+    for j in 0..m.ncols() {
+        for i in 0..m.nrows() {
+            let value = m[(i, j)];
+            if !value.is_finite() {
+                return Err(Error::NonFinite {
+                    name,
+                    row: i,
+                    col: j,
+                    value,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Symmetric to a relative tolerance of `100·n·ε` in the Frobenius norm: a matrix formed as
+/// BBᵀ in floating point passes, a genuinely unsymmetric one does not.
+pub(crate) fn symmetric(name: &'static str, m: MatRef<'_, f64>) -> Result<()> {
+    let n = m.nrows();
+    let (mut diff, mut norm) = (0.0f64, 0.0f64);
+    for j in 0..n {
+        for i in 0..n {
+            let d = m[(i, j)] - m[(j, i)];
+            diff += d * d;
+            norm += m[(i, j)] * m[(i, j)];
+        }
+    }
+    let asymmetry = if norm > 0.0 {
+        (diff / norm).sqrt()
+    } else {
+        0.0
+    };
+    if asymmetry > 100.0 * (n.max(1) as f64) * f64::EPSILON {
+        return Err(Error::NotSymmetric { name, asymmetry });
+    }
+    Ok(())
+}
+
+/// `(M + Mᵀ)/2`.
+pub(crate) fn symmetrise(m: &Mat<f64>) -> Mat<f64> {
+    let n = m.nrows();
+    Mat::from_fn(n, n, |i, j| 0.5 * (m[(i, j)] + m[(j, i)]))
+}
+
+/// Frobenius norm.
+pub(crate) fn fro(m: MatRef<'_, f64>) -> f64 {
+    let mut s = 0.0;
+    for j in 0..m.ncols() {
+        for i in 0..m.nrows() {
+            s += m[(i, j)] * m[(i, j)];
+        }
+    }
+    s.sqrt()
+}

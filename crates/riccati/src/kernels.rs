@@ -1,0 +1,350 @@
+//! Small dense kernels on column-major buffers, shared by the Schur decomposition and its
+//! reordering: Householder reflectors of order ≤ 3, plane rotations, and the standardisation
+//! of a 2×2 block (LAPACK dlarfg, drot, dlanv2).
+
+/// A square column-major matrix in one contiguous buffer (leading dimension = `n`).
+#[derive(Clone, Debug)]
+pub(crate) struct Sq {
+    pub n: usize,
+    pub d: Vec<f64>,
+}
+
+impl Sq {
+    pub fn zeros(n: usize) -> Self {
+        Self {
+            n,
+            d: vec![0.0; n * n],
+        }
+    }
+
+    pub fn identity(n: usize) -> Self {
+        let mut s = Self::zeros(n);
+        for i in 0..n {
+            s.d[i + i * n] = 1.0;
+        }
+        s
+    }
+
+    pub fn from_mat(m: faer::MatRef<'_, f64>) -> Self {
+        let n = m.nrows();
+        let mut d = Vec::with_capacity(n * n);
+        for j in 0..n {
+            for i in 0..n {
+                d.push(m[(i, j)]);
+            }
+        }
+        Self { n, d }
+    }
+
+    pub fn to_mat(&self) -> faer::Mat<f64> {
+        let n = self.n;
+        faer::Mat::from_fn(n, n, |i, j| self.d[i + j * n])
+    }
+
+    #[inline(always)]
+    pub fn get(&self, i: usize, j: usize) -> f64 {
+        self.d[i + j * self.n]
+    }
+
+    #[inline(always)]
+    pub fn set(&mut self, i: usize, j: usize, v: f64) {
+        let n = self.n;
+        self.d[i + j * n] = v;
+    }
+
+    /// Rows `r1`, `r2`, columns `cols`: `[x; y] ← [c s; −s c]·[x; y]` (drot on rows).
+    #[inline]
+    pub fn rot_rows(
+        &mut self,
+        r1: usize,
+        r2: usize,
+        cols: core::ops::Range<usize>,
+        c: f64,
+        s: f64,
+    ) {
+        let n = self.n;
+        for j in cols {
+            let x = self.d[r1 + j * n];
+            let y = self.d[r2 + j * n];
+            self.d[r1 + j * n] = c * x + s * y;
+            self.d[r2 + j * n] = c * y - s * x;
+        }
+    }
+
+    /// Columns `c1`, `c2`, rows `rows`: `[x y] ← [x y]·[c −s; s c]` (drot on columns).
+    #[inline]
+    pub fn rot_cols(
+        &mut self,
+        c1: usize,
+        c2: usize,
+        rows: core::ops::Range<usize>,
+        c: f64,
+        s: f64,
+    ) {
+        let n = self.n;
+        let (lo, hi) = if c1 < c2 { (c1, c2) } else { (c2, c1) };
+        let (a, b) = self.d.split_at_mut(hi * n);
+        let (x, y) = if c1 < c2 {
+            (&mut a[lo * n..lo * n + n], &mut b[..n])
+        } else {
+            (&mut b[..n], &mut a[lo * n..lo * n + n])
+        };
+        for i in rows {
+            let xi = x[i];
+            let yi = y[i];
+            x[i] = c * xi + s * yi;
+            y[i] = c * yi - s * xi;
+        }
+    }
+}
+
+/// Sign transfer as Fortran's SIGN(a, b): |a| with the sign of b (b = ±0 counts as +).
+#[inline(always)]
+pub(crate) fn sign(a: f64, b: f64) -> f64 {
+    if b >= 0.0 {
+        a.abs()
+    } else {
+        -a.abs()
+    }
+}
+
+/// `sqrt(x² + y²)` without destructive overflow or underflow.
+#[inline]
+pub(crate) fn hypot(x: f64, y: f64) -> f64 {
+    x.hypot(y)
+}
+
+/// Elementary reflector (dlarfg): given α and x, find τ, β and v (overwriting x) with
+/// (I − τ [1; v][1; v]ᵀ)·[α; x] = [β; 0]. Returns (β, τ).
+pub(crate) fn larfg(alpha: f64, x: &mut [f64]) -> (f64, f64) {
+    let xnorm = x.iter().fold(0.0f64, |acc, &v| hypot(acc, v));
+    if xnorm == 0.0 {
+        return (alpha, 0.0);
+    }
+    let mut alpha = alpha;
+    let mut xnorm = xnorm;
+    let mut beta = -sign(hypot(alpha, xnorm), alpha);
+    let safmin = f64::MIN_POSITIVE / f64::EPSILON;
+    let rsafmn = 1.0 / safmin;
+    let mut knt = 0;
+    if beta.abs() < safmin {
+        // β may be inaccurate: scale x and recompute (bounded: at most 20 rescalings).
+        while beta.abs() < safmin && knt < 20 {
+            knt += 1;
+            for v in x.iter_mut() {
+                *v *= rsafmn;
+            }
+            beta *= rsafmn;
+            alpha *= rsafmn;
+        }
+        xnorm = x.iter().fold(0.0f64, |acc, &v| hypot(acc, v));
+        beta = -sign(hypot(alpha, xnorm), alpha);
+    }
+    let tau = (beta - alpha) / beta;
+    let scal = 1.0 / (alpha - beta);
+    for v in x.iter_mut() {
+        *v *= scal;
+    }
+    for _ in 0..knt {
+        beta *= safmin;
+    }
+    (beta, tau)
+}
+
+/// Plane rotation (dlartg): c, s, r with [c s; −s c]·[f; g] = [r; 0].
+pub(crate) fn lartg(f: f64, g: f64) -> (f64, f64, f64) {
+    if g == 0.0 {
+        (1.0, 0.0, f)
+    } else if f == 0.0 {
+        (0.0, sign(1.0, g), g.abs())
+    } else {
+        let r = hypot(f, g);
+        let r = sign(r, f);
+        (f / r, g / r, r)
+    }
+}
+
+/// The standardised 2×2 block of dlanv2.
+pub(crate) struct Lanv2 {
+    pub a: f64,
+    pub b: f64,
+    pub c: f64,
+    pub d: f64,
+    /// The rotation: [a b; c d]_in = [cs −sn; sn cs]·[a b; c d]_out·[cs sn; −sn cs].
+    pub cs: f64,
+    pub sn: f64,
+}
+
+/// Schur factorisation of a real 2×2 nonsymmetric matrix in standardised form (dlanv2,
+/// Bai & Demmel): either c = 0 (two real eigenvalues a, d) or a = d and b·c < 0 (a complex
+/// pair a ± i·sqrt(|b c|)).
+pub(crate) fn lanv2(a: f64, b: f64, c: f64, d: f64) -> Lanv2 {
+    const MULTPL: f64 = 4.0;
+    let eps = f64::EPSILON; // LAPACK's dlamch('P') = 2^-52
+    let (mut a, mut b, mut c, mut d) = (a, b, c, d);
+    let (mut cs, mut sn);
+    if c == 0.0 {
+        cs = 1.0;
+        sn = 0.0;
+    } else if b == 0.0 {
+        // Swap rows and columns.
+        cs = 0.0;
+        sn = 1.0;
+        core::mem::swap(&mut a, &mut d);
+        b = -c;
+        c = 0.0;
+    } else if (a - d) == 0.0 && sign(1.0, b) != sign(1.0, c) {
+        cs = 1.0;
+        sn = 0.0;
+    } else {
+        let temp = a - d;
+        let mut p = 0.5 * temp;
+        let bcmax = b.abs().max(c.abs());
+        let bcmis = b.abs().min(c.abs()) * sign(1.0, b) * sign(1.0, c);
+        let scale = p.abs().max(bcmax);
+        let mut z = (p / scale) * p + (bcmax / scale) * bcmis;
+        if z >= MULTPL * eps {
+            // Real eigenvalues: compute a and d.
+            z = p + sign(scale.sqrt() * z.sqrt(), p);
+            a = d + z;
+            d -= (bcmax / z) * bcmis;
+            let tau = hypot(c, z);
+            cs = z / tau;
+            sn = c / tau;
+            b -= c;
+            c = 0.0;
+        } else {
+            // Complex or nearly equal real eigenvalues: make the diagonal equal.
+            let safmin = f64::MIN_POSITIVE;
+            let safmn2 = 2f64.powi(((safmin / eps).ln() / 2f64.ln() / 2.0) as i32);
+            let safmx2 = 1.0 / safmn2;
+            let mut sigma = b + c;
+            let mut temp = temp;
+            for _ in 0..20 {
+                let scale = temp.abs().max(sigma.abs());
+                if scale >= safmx2 {
+                    sigma *= safmn2;
+                    temp *= safmn2;
+                } else if scale <= safmn2 {
+                    sigma *= safmx2;
+                    temp *= safmx2;
+                } else {
+                    break;
+                }
+            }
+            p = 0.5 * temp;
+            let tau = hypot(sigma, temp);
+            cs = (0.5 * (1.0 + sigma.abs() / tau)).sqrt();
+            sn = -(p / (tau * cs)) * sign(1.0, sigma);
+            // [aa bb; cc dd] = [a b; c d]·[cs −sn; sn cs]
+            let aa = a * cs + b * sn;
+            let bb = -a * sn + b * cs;
+            let cc = c * cs + d * sn;
+            let dd = -c * sn + d * cs;
+            // [a b; c d] = [cs sn; −sn cs]·[aa bb; cc dd]
+            a = aa * cs + cc * sn;
+            b = bb * cs + dd * sn;
+            c = -aa * sn + cc * cs;
+            d = -bb * sn + dd * cs;
+            let temp = 0.5 * (a + d);
+            a = temp;
+            d = temp;
+            if c != 0.0 {
+                if b != 0.0 {
+                    if sign(1.0, b) == sign(1.0, c) {
+                        // Real eigenvalues: reduce to upper triangular form.
+                        let sab = b.abs().sqrt();
+                        let sac = c.abs().sqrt();
+                        p = sign(sab * sac, c);
+                        let tau = 1.0 / (b + c).abs().sqrt();
+                        a = temp + p;
+                        d = temp - p;
+                        b -= c;
+                        c = 0.0;
+                        let cs1 = sab * tau;
+                        let sn1 = sac * tau;
+                        let t = cs * cs1 - sn * sn1;
+                        sn = cs * sn1 + sn * cs1;
+                        cs = t;
+                    }
+                } else {
+                    b = -c;
+                    c = 0.0;
+                    let t = cs;
+                    cs = -sn;
+                    sn = t;
+                }
+            }
+        }
+    }
+    Lanv2 { a, b, c, d, cs, sn }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn reconstruct(l: &Lanv2) -> [f64; 4] {
+        // [cs −sn; sn cs]·[a b; c d]·[cs sn; −sn cs]
+        let (cs, sn) = (l.cs, l.sn);
+        let m = [
+            cs * l.a - sn * l.c,
+            cs * l.b - sn * l.d,
+            sn * l.a + cs * l.c,
+            sn * l.b + cs * l.d,
+        ];
+        [
+            m[0] * cs - m[1] * sn,
+            m[0] * sn + m[1] * cs,
+            m[2] * cs - m[3] * sn,
+            m[2] * sn + m[3] * cs,
+        ]
+    }
+
+    #[test]
+    fn lanv2_standardises_and_reconstructs() {
+        let cases = [
+            [1.0, 2.0, 3.0, 4.0],
+            [1.0, -2.0, 3.0, 1.0],
+            [0.0, 1.0, -1.0, 0.0],
+            [4.0, 0.0, 3.0, 1.0],
+            [1.0, 1e-20, -1e-20, 1.0],
+            [2.0, 5.0, -0.1, 2.5],
+            [1e10, 1.0, 1e-10, -3.0],
+        ];
+        for [a, b, c, d] in cases {
+            let l = lanv2(a, b, c, d);
+            let r = reconstruct(&l);
+            let scale = a.abs() + b.abs() + c.abs() + d.abs();
+            for (x, y) in r.iter().zip([a, b, c, d]) {
+                assert!(
+                    (x - y).abs() <= 8.0 * f64::EPSILON * scale,
+                    "{:?} vs {:?}",
+                    r,
+                    [a, b, c, d]
+                );
+            }
+            assert!(
+                l.c == 0.0 || (l.a == l.d && l.b * l.c < 0.0),
+                "not standard: {:?}",
+                [l.a, l.b, l.c, l.d]
+            );
+            assert!((l.cs * l.cs + l.sn * l.sn - 1.0).abs() < 4.0 * f64::EPSILON);
+        }
+    }
+
+    #[test]
+    fn larfg_annihilates() {
+        let alpha = 3.0;
+        let mut x = [4.0, 12.0];
+        let x0 = x;
+        let (beta, tau) = larfg(alpha, &mut x);
+        // Apply H = I − τ v vᵀ with v = [1; x] to [α; x0].
+        let v = [1.0, x[0], x[1]];
+        let y = [alpha, x0[0], x0[1]];
+        let dot: f64 = v.iter().zip(y.iter()).map(|(a, b)| a * b).sum();
+        let hy: Vec<f64> = (0..3).map(|i| y[i] - tau * v[i] * dot).collect();
+        assert!((hy[0] - beta).abs() < 1e-14 && hy[1].abs() < 1e-14 && hy[2].abs() < 1e-14);
+        assert!((beta.abs() - 13.0).abs() < 1e-14);
+    }
+}

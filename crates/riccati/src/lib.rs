@@ -1,0 +1,35 @@
+//! Matrix equations for control, in pure Rust on [faer]:
+//!
+//! - [`schur`]: real Schur decomposition `A = Q·T·Qᵀ` (Hessenberg reduction + Francis
+//!   double-shift QR), with [`Schur::reorder`] / [`ordschur`] to move selected eigenvalues
+//!   to the leading block (LAPACK dtrsen semantics);
+//! - [`are`]: the algebraic Riccati equation `AᵀX + XA − XGX + Q = 0` with symmetric,
+//!   possibly indefinite G (Laub's Hamiltonian/Schur method), and [`care`], the LQR form of
+//!   MATLAB and python-control;
+//! - [`lyap`] and [`sylvester`]: Bartels–Stewart;
+//! - [`balance`]: Parlett–Reinsch balancing.
+//!
+//! Every routine validates its input and returns a [`Result`] whose [`Error`] names the
+//! matrix and the assumption that failed. Nothing here prints, reads files or panics on bad
+//! input; every iteration is bounded.
+
+#![warn(missing_docs)]
+
+mod balance;
+mod care;
+mod check;
+mod error;
+mod kernels;
+mod reorder;
+mod schur;
+mod sylvester;
+
+pub use balance::{balance, Balanced};
+pub use care::{are, are_residual, care, AreOptions, AreSolution, CareSolution};
+pub use error::{Error, Result};
+pub use reorder::ordschur;
+pub use schur::{schur, Schur};
+pub use sylvester::{lyap, sylvester};
+
+/// Complex scalar used for eigenvalues (re-exported from faer).
+pub use faer::c64;

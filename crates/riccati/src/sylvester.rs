@@ -1,0 +1,272 @@
+//! Sylvester `A·X + X·B = C` and Lyapunov `A·X + X·Aᵀ + Q = 0` equations by the
+//! Bartels–Stewart method (Bartels & Stewart, CACM 15, 1972; LAPACK dtrsyl for the
+//! quasi-triangular stage): reduce A and B to real Schur form, solve the quasi-triangular
+//! equation block by block (1×1/2×2 blocks give Kronecker systems of order ≤ 4, solved by
+//! Gaussian elimination with complete pivoting), and transform back.
+
+use crate::kernels::Sq;
+use crate::schur::{blocks_of, eigenvalues_of, schur_sq};
+use crate::{check, Error, Result};
+use faer::{Mat, MatRef};
+
+/// Solves the Sylvester equation `A·X + X·B = C` (MATLAB `sylvester(A, B, C)`), A m×m,
+/// B n×n, C m×n.
+///
+/// The solution is unique iff no eigenvalue λ of A and μ of B have λ + μ = 0; the test is
+/// relative, `|λ + μ| ≤ 100·ε·(‖A‖_F + ‖B‖_F)`.
+///
+/// # Errors
+/// Shape and finiteness errors naming the argument, [`Error::SingularSylvester`] with the
+/// offending eigenvalue pair, [`Error::SchurNoConvergence`].
+pub fn sylvester(a: MatRef<'_, f64>, b: MatRef<'_, f64>, c: MatRef<'_, f64>) -> Result<Mat<f64>> {
+    let m = check::square("A", a)?;
+    let n = check::square("B", b)?;
+    check::dims("C", c, m, n)?;
+    check::finite("A", a)?;
+    check::finite("B", b)?;
+    check::finite("C", c)?;
+    let (s, u) = schur_sq(Sq::from_mat(a), "A")?;
+    let (t, v) = schur_sq(Sq::from_mat(b), "B")?;
+    check_separation(&s, &t, false, check::fro(a) + check::fro(b))?;
+    // F = Uᵀ·C·V; solve S·Y + Y·T = F; X = U·Y·Vᵀ.
+    let (u, v) = (u.to_mat(), v.to_mat());
+    let f = u.transpose() * c * &v;
+    let y = solve_quasi_triangular(&s, &t, false, f);
+    Ok(&u * &y * v.transpose())
+}
+
+/// Solves the continuous Lyapunov equation `A·X + X·Aᵀ + Q = 0` (MATLAB `lyap(A, Q)`).
+/// For symmetric Q the solution is symmetric and is returned symmetrised. When A is stable
+/// and Q ⪰ 0, X ⪰ 0 (e.g. the controllability Gramian for Q = B·Bᵀ).
+///
+/// # Errors
+/// Shape and finiteness errors; [`Error::SingularSylvester`] when A has eigenvalues λ, μ with
+/// λ + μ ≈ 0 (for instance an eigenvalue on the imaginary axis); [`Error::SchurNoConvergence`].
+pub fn lyap(a: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Result<Mat<f64>> {
+    let n = check::square("A", a)?;
+    check::dims("Q", q, n, n)?;
+    check::finite("A", a)?;
+    check::finite("Q", q)?;
+    let (s, u) = schur_sq(Sq::from_mat(a), "A")?;
+    check_separation(&s, &s, true, 2.0 * check::fro(a))?;
+    let u = u.to_mat();
+    let f = -(u.transpose() * q * &u);
+    let y = solve_quasi_triangular(&s, &s, true, f);
+    let x = &u * &y * u.transpose();
+    let symmetric = check::symmetric("Q", q).is_ok();
+    Ok(if symmetric { check::symmetrise(&x) } else { x })
+}
+
+/// Rejects a (numerically) singular equation: some λ(S) + μ(T) ≈ 0.
+fn check_separation(s: &Sq, t: &Sq, _transposed: bool, norm: f64) -> Result<()> {
+    let ls = eigenvalues_of(s);
+    let lt = eigenvalues_of(t);
+    let threshold = 100.0 * f64::EPSILON * norm.max(f64::MIN_POSITIVE);
+    let mut worst: Option<(f64, usize, usize)> = None;
+    for (i, l) in ls.iter().enumerate() {
+        for (j, m) in lt.iter().enumerate() {
+            let d = (l + m).norm();
+            if worst.is_none_or(|(w, _, _)| d < w) {
+                worst = Some((d, i, j));
+            }
+        }
+    }
+    if let Some((distance, i, j)) = worst {
+        if distance <= threshold {
+            return Err(Error::SingularSylvester {
+                lambda: ls[i],
+                mu: lt[j],
+                distance,
+                threshold,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Solves `S·Y + Y·op(T) = F` for quasi-triangular S (m×m) and T (n×n), op(T) = T or Tᵀ
+/// (dtrsyl with TRANA = 'N', TRANB = 'N' or 'T', ISGN = +1). Overwrites and returns F.
+pub(crate) fn solve_quasi_triangular(
+    s: &Sq,
+    t: &Sq,
+    transpose_t: bool,
+    mut f: Mat<f64>,
+) -> Mat<f64> {
+    let m = s.n;
+    let sblocks = blocks_of(s);
+    let mut tblocks = blocks_of(t);
+    if transpose_t {
+        // Y·Tᵀ couples column l to the columns after it: go right to left.
+        tblocks.reverse();
+    }
+    let mut done: Vec<(usize, usize)> = Vec::with_capacity(tblocks.len());
+    for &(l0, ls) in &tblocks {
+        // F[:, l] −= Σ_done Y[:, j]·op(T)[j, l].
+        for &(j0, js) in &done {
+            for lc in l0..l0 + ls {
+                for jc in j0..j0 + js {
+                    let tv = if transpose_t {
+                        t.get(lc, jc)
+                    } else {
+                        t.get(jc, lc)
+                    };
+                    if tv != 0.0 {
+                        for i in 0..m {
+                            let y = f[(i, jc)];
+                            f[(i, lc)] -= y * tv;
+                        }
+                    }
+                }
+            }
+        }
+        // Back-substitution over the row blocks of S, bottom to top.
+        for &(k0, ks) in sblocks.iter().rev() {
+            // rhs = F[k, l] − S[k, after k]·Y[after k, l].
+            let mut rhs = [0.0f64; 4];
+            for b in 0..ls {
+                for a in 0..ks {
+                    let mut v = f[(k0 + a, l0 + b)];
+                    for r in k0 + ks..m {
+                        v -= s.get(k0 + a, r) * f[(r, l0 + b)];
+                    }
+                    rhs[a + ks * b] = v;
+                }
+            }
+            // Kronecker system (I ⊗ S_kk + op(T_ll)ᵀ ⊗ I)·vec(Y) = vec(rhs).
+            let mut kron = [0.0f64; 16];
+            for b in 0..ls {
+                for a in 0..ks {
+                    let p = a + ks * b;
+                    for b2 in 0..ls {
+                        for a2 in 0..ks {
+                            let p2 = a2 + ks * b2;
+                            let mut v = 0.0;
+                            if b == b2 {
+                                v += s.get(k0 + a, k0 + a2);
+                            }
+                            if a == a2 {
+                                // op(T)[b2][b]
+                                v += if transpose_t {
+                                    t.get(l0 + b, l0 + b2)
+                                } else {
+                                    t.get(l0 + b2, l0 + b)
+                                };
+                            }
+                            kron[p * 4 + p2] = v;
+                        }
+                    }
+                }
+            }
+            let scale = small_solve(&mut kron, &mut rhs, ks * ls);
+            debug_assert!(scale == 1.0, "Sylvester block solve needed scaling");
+            for b in 0..ls {
+                for a in 0..ks {
+                    f[(k0 + a, l0 + b)] = rhs[a + ks * b];
+                }
+            }
+        }
+        done.push((l0, ls));
+    }
+    f
+}
+
+/// Solves the `dim × dim` system `K·x = b` (K row-major with stride 4, dim ≤ 4) by Gaussian
+/// elimination with complete pivoting, perturbing pivots below `max(ε·‖K‖_max, smlnum)` as
+/// LAPACK dlasy2 does; overwrites `b` with x·scale and returns `scale` ≤ 1, chosen so x·scale
+/// cannot overflow.
+pub(crate) fn small_solve(k: &mut [f64; 16], b: &mut [f64; 4], dim: usize) -> f64 {
+    let eps = f64::EPSILON;
+    let smlnum = f64::MIN_POSITIVE / eps;
+    let mut kmax = 0.0f64;
+    for i in 0..dim {
+        for j in 0..dim {
+            kmax = kmax.max(k[i * 4 + j].abs());
+        }
+    }
+    let smin = (eps * kmax).max(smlnum);
+    let mut colperm = [0usize, 1, 2, 3];
+    for p in 0..dim {
+        let (mut ip, mut jp, mut big) = (p, p, -1.0f64);
+        for i in p..dim {
+            for j in p..dim {
+                if k[i * 4 + j].abs() > big {
+                    big = k[i * 4 + j].abs();
+                    ip = i;
+                    jp = j;
+                }
+            }
+        }
+        if ip != p {
+            for j in 0..dim {
+                k.swap(p * 4 + j, ip * 4 + j);
+            }
+            b.swap(p, ip);
+        }
+        if jp != p {
+            for i in 0..dim {
+                k.swap(i * 4 + p, i * 4 + jp);
+            }
+            colperm.swap(p, jp);
+        }
+        if k[p * 4 + p].abs() < smin {
+            k[p * 4 + p] = smin;
+        }
+        for i in p + 1..dim {
+            let l = k[i * 4 + p] / k[p * 4 + p];
+            for j in p..dim {
+                k[i * 4 + j] -= l * k[p * 4 + j];
+            }
+            b[i] -= l * b[p];
+        }
+    }
+    // Scale the right-hand side if the solution could overflow (as dlasy2).
+    let mut scale = 1.0;
+    let bignum = 1.0 / smlnum;
+    let bmax = b.iter().take(dim).fold(0.0f64, |a, v| a.max(v.abs()));
+    if 8.0 * smlnum * bmax > smin {
+        scale = (1.0 / 8.0) / bmax.max(f64::MIN_POSITIVE) * smin / smlnum;
+        scale = scale.min(1.0);
+        for v in b.iter_mut().take(dim) {
+            *v *= scale;
+        }
+    }
+    let _ = bignum;
+    let mut x = [0.0f64; 4];
+    for i in (0..dim).rev() {
+        let mut v = b[i];
+        for j in i + 1..dim {
+            v -= k[i * 4 + j] * x[j];
+        }
+        x[i] = v / k[i * 4 + i];
+    }
+    for j in 0..dim {
+        b[colperm[j]] = x[j];
+    }
+    scale
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn small_solve_matches_direct() {
+        let mut k = [0.0; 16];
+        let a = [[2.0, 1.0, 0.0], [1.0, 3.0, 1.0], [0.0, 1.0, 4.0]];
+        for i in 0..3 {
+            for j in 0..3 {
+                k[i * 4 + j] = a[i][j];
+            }
+        }
+        let x = [1.0, -2.0, 0.5];
+        let mut b = [0.0; 4];
+        for i in 0..3 {
+            b[i] = (0..3).map(|j| a[i][j] * x[j]).sum();
+        }
+        let s = small_solve(&mut k, &mut b, 3);
+        assert_eq!(s, 1.0);
+        for i in 0..3 {
+            assert!((b[i] - x[i]).abs() < 1e-14);
+        }
+    }
+}

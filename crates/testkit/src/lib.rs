@@ -1,0 +1,92 @@
+//! Deterministic random matrices for tests and benches.
+//!
+//! The generator is SplitMix64 (Steele, Lea & Flood 2014) and uniform numbers are formed
+//! from the top 53 bits with exact arithmetic only, so `tests/reference/rng.py` reproduces
+//! every matrix bit for bit in Python. That lets the reference scripts record SLICOT
+//! solutions for problems that the Rust tests rebuild from a seed instead of reading
+//! megabytes of matrix data.
+
+use faer::Mat;
+
+/// SplitMix64 pseudo-random generator.
+#[derive(Clone, Debug)]
+pub struct Rng {
+    state: u64,
+}
+
+impl Rng {
+    /// A generator seeded with `seed`.
+    pub fn new(seed: u64) -> Self {
+        Self { state: seed }
+    }
+
+    /// Next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
+        self.state = self.state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in [-1, 1), exactly representable (k / 2^52 - 1 for a 53-bit k).
+    pub fn uniform(&mut self) -> f64 {
+        let k = self.next_u64() >> 11;
+        (k as f64) * (1.0 / (1u64 << 52) as f64) - 1.0
+    }
+
+    /// An `nrows × ncols` matrix with entries uniform in [-1, 1), filled column by column.
+    pub fn mat(&mut self, nrows: usize, ncols: usize) -> Mat<f64> {
+        let mut m = Mat::zeros(nrows, ncols);
+        for j in 0..ncols {
+            for i in 0..nrows {
+                m[(i, j)] = self.uniform();
+            }
+        }
+        m
+    }
+}
+
+/// Frobenius norm.
+pub fn fro(m: &Mat<f64>) -> f64 {
+    let mut s = 0.0;
+    for j in 0..m.ncols() {
+        for i in 0..m.nrows() {
+            s += m[(i, j)] * m[(i, j)];
+        }
+    }
+    s.sqrt()
+}
+
+/// Frobenius norm of `a - b`.
+pub fn fro_diff(a: &Mat<f64>, b: &Mat<f64>) -> f64 {
+    assert_eq!((a.nrows(), a.ncols()), (b.nrows(), b.ncols()));
+    let mut s = 0.0;
+    for j in 0..a.ncols() {
+        for i in 0..a.nrows() {
+            let d = a[(i, j)] - b[(i, j)];
+            s += d * d;
+        }
+    }
+    s.sqrt()
+}
+
+/// `‖QᵀQ − I‖_F`.
+pub fn orth_error(q: &Mat<f64>) -> f64 {
+    let qtq = q.transpose() * q;
+    fro_diff(&qtq, &Mat::identity(q.ncols(), q.ncols()))
+}
+
+/// A well-posed LQR problem (A, B, Q, R) of the reference scripts, rebuilt from `seed`:
+/// A = rand(n,n), B = rand(n,m), Q = CᵀC + 0.1·I with C = rand(n,n), R = FFᵀ + I with
+/// F = rand(m,m); drawn in that order. Must match `tests/reference/rng.py::lqr_problem`.
+pub fn lqr_problem(seed: u64, n: usize, m: usize) -> (Mat<f64>, Mat<f64>, Mat<f64>, Mat<f64>) {
+    let mut rng = Rng::new(seed);
+    let a = rng.mat(n, n);
+    let b = rng.mat(n, m);
+    let c = rng.mat(n, n);
+    let f = rng.mat(m, m);
+    let q = c.transpose() * &c + Mat::<f64>::identity(n, n) * faer::Scale(0.1);
+    let r = &f * f.transpose() + Mat::<f64>::identity(m, m);
+    (a, b, q, r)
+}
