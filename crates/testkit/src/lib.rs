@@ -78,15 +78,31 @@ pub fn orth_error(q: &Mat<f64>) -> f64 {
 }
 
 /// A well-posed LQR problem (A, B, Q, R) of the reference scripts, rebuilt from `seed`:
-/// A = rand(n,n), B = rand(n,m), Q = CᵀC + 0.1·I with C = rand(n,n), R = FFᵀ + I with
+/// A = rand(n,n)·2/√n (spectral radius ≈ 1.15: some modes unstable), B = rand(n,m), Q = CᵀC + 0.1·I with C = rand(n,n), R = FFᵀ + I with
 /// F = rand(m,m); drawn in that order. Must match `tests/reference/rng.py::lqr_problem`.
 pub fn lqr_problem(seed: u64, n: usize, m: usize) -> (Mat<f64>, Mat<f64>, Mat<f64>, Mat<f64>) {
     let mut rng = Rng::new(seed);
-    let a = rng.mat(n, n);
+    let a = rng.mat(n, n) * faer::Scale(2.0 / (n as f64).sqrt());
     let b = rng.mat(n, m);
     let c = rng.mat(n, n);
     let f = rng.mat(m, m);
     let q = c.transpose() * &c + Mat::<f64>::identity(n, n) * faer::Scale(0.1);
     let r = &f * f.transpose() + Mat::<f64>::identity(m, m);
     (a, b, q, r)
+}
+
+/// The X-Riccati equation of an H∞ problem, rebuilt from `seed`: A = rand(n,n)·2/√n − 1.5·I
+/// (stable), B1 = rand(n,2), B2 = rand(n,2), C1 = rand(2,n), γ = 2, G = B2B2ᵀ − B1B1ᵀ/γ² (indefinite),
+/// Q = C1ᵀC1. Returns (A, G, Q). Must match `tests/reference/rng.py::hinf_are_problem`.
+pub fn hinf_are_problem(seed: u64, n: usize) -> (Mat<f64>, Mat<f64>, Mat<f64>) {
+    let mut rng = Rng::new(seed);
+    let a = rng.mat(n, n) * faer::Scale(2.0 / (n as f64).sqrt())
+        - Mat::<f64>::identity(n, n) * faer::Scale(1.5);
+    let b1 = rng.mat(n, 2);
+    let b2 = rng.mat(n, 2);
+    let c1 = rng.mat(2, n);
+    let gamma = 2.0;
+    let g = &b2 * b2.transpose() - (&b1 * b1.transpose()) * faer::Scale(1.0 / (gamma * gamma));
+    let q = c1.transpose() * &c1;
+    (a, g, q)
 }

@@ -1,0 +1,60 @@
+"""Bit-for-bit Python twin of crates/testkit: SplitMix64 and the seeded test problems.
+
+Uniform numbers use exact arithmetic only (k / 2**52 - 1 for a 53-bit k), so the matrices
+here are identical to the ones the Rust tests build from the same seed. Derived products
+(C'C, FF') are formed in floating point on both sides and agree to rounding.
+"""
+
+import numpy as np
+
+MASK = (1 << 64) - 1
+
+
+class Rng:
+    def __init__(self, seed):
+        self.state = seed & MASK
+
+    def next_u64(self):
+        self.state = (self.state + 0x9E3779B97F4A7C15) & MASK
+        z = self.state
+        z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & MASK
+        z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & MASK
+        return z ^ (z >> 31)
+
+    def uniform(self):
+        k = self.next_u64() >> 11
+        return float(k) * (1.0 / float(1 << 52)) - 1.0
+
+    def mat(self, nrows, ncols):
+        m = np.zeros((nrows, ncols))
+        for j in range(ncols):
+            for i in range(nrows):
+                m[i, j] = self.uniform()
+        return m
+
+
+def lqr_problem(seed, n, m):
+    """testkit::lqr_problem: A = rand(n,n)*2/sqrt(n) (spectral radius about 1.15, so some
+    modes are unstable), B, Q = C'C + 0.1 I, R = FF' + I."""
+    rng = Rng(seed)
+    a = rng.mat(n, n) * (2.0 / np.sqrt(n))
+    b = rng.mat(n, m)
+    c = rng.mat(n, n)
+    f = rng.mat(m, m)
+    q = c.T @ c + 0.1 * np.eye(n)
+    r = f @ f.T + np.eye(m)
+    return a, b, q, r
+
+
+def hinf_are_problem(seed, n):
+    """testkit::hinf_are_problem: the X-Riccati equation of an H-infinity problem,
+    A = rand(n,n)*2/sqrt(n) - 1.5 I (stable), B1, B2 n-by-2, G = B2 B2' - B1 B1' / gamma^2 (indefinite), Q = C1'C1, gamma = 2."""
+    rng = Rng(seed)
+    a = rng.mat(n, n) * (2.0 / np.sqrt(n)) - 1.5 * np.eye(n)
+    b1 = rng.mat(n, 2)
+    b2 = rng.mat(n, 2)
+    c1 = rng.mat(2, n)
+    gamma = 2.0
+    g = b2 @ b2.T - (b1 @ b1.T) / (gamma * gamma)
+    q = c1.T @ c1
+    return a, g, q
