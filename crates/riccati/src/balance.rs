@@ -99,6 +99,12 @@ pub(crate) fn balancing_factor(c: f64, r: f64, current: f64) -> Option<f64> {
 /// diagonal D (powers of two) with `T = diag(D, D⁻¹)`, so that `T⁻¹·H·T` is the Hamiltonian
 /// of `(D⁻¹AD, D⁻¹GD⁻¹, DQD)`. Overwrites a, g, q and returns the diagonal of D. The
 /// Riccati solution transforms as `X = D⁻¹·X_bal·D⁻¹`.
+///
+/// Scaling d_i by f multiplies column i and row n+i of H by f, row i and column n+i by 1/f,
+/// and the two entries q_ii, g_ii they share by f^±2. Each step picks the power of two f
+/// that minimises the 1-norm of those entries and takes it only if that drops by 5 %, so
+/// the 1-norm of H decreases monotonically and the sweeps terminate (Parlett & Reinsch's
+/// argument); `MAX_SWEEPS` is only a safeguard.
 pub(crate) fn balance_hamiltonian(
     a: &mut Mat<f64>,
     g: &mut Mat<f64>,
@@ -106,31 +112,47 @@ pub(crate) fn balance_hamiltonian(
 ) -> Vec<f64> {
     let n = a.nrows();
     let mut d = vec![1.0; n];
+    // Keep the accumulated scaling well inside the exponent range.
+    let (dmin, dmax) = (2f64.powi(-200), 2f64.powi(200));
     for _ in 0..MAX_SWEEPS {
         let mut changed = false;
         for i in 0..n {
-            // Column i and row n+i of H grow with d_i; row i and column n+i shrink.
             let (mut c, mut r) = (0.0f64, 0.0f64);
             for k in 0..n {
                 if k != i {
-                    c += a[(k, i)] * a[(k, i)];
-                    r += a[(i, k)] * a[(i, k)];
+                    c += a[(k, i)].abs() + q[(k, i)].abs();
+                    r += a[(i, k)].abs() + g[(i, k)].abs();
                 }
-                c += q[(k, i)] * q[(k, i)];
-                r += g[(i, k)] * g[(i, k)];
             }
-            if let Some(f) = balancing_factor(c.sqrt(), r.sqrt(), d[i]) {
-                d[i] *= f;
-                for k in 0..n {
-                    a[(i, k)] /= f;
-                    a[(k, i)] *= f;
-                    g[(i, k)] /= f;
-                    g[(k, i)] /= f;
-                    q[(i, k)] *= f;
-                    q[(k, i)] *= f;
+            let (c, r) = (2.0 * c, 2.0 * r);
+            let (qi, gi) = (q[(i, i)].abs(), g[(i, i)].abs());
+            let cost = |f: f64| c * f + r / f + qi * f * f + gi / (f * f);
+            let s = cost(1.0);
+            if s == 0.0 || !s.is_finite() {
+                continue;
+            }
+            let mut f = 1.0f64;
+            while d[i] * f * RADIX <= dmax && cost(f * RADIX) < cost(f) {
+                f *= RADIX;
+            }
+            if f == 1.0 {
+                while d[i] * f / RADIX >= dmin && cost(f / RADIX) < cost(f) {
+                    f /= RADIX;
                 }
-                changed = true;
             }
+            if f == 1.0 || cost(f) >= FACTOR * s {
+                continue;
+            }
+            d[i] *= f;
+            for k in 0..n {
+                a[(i, k)] /= f;
+                a[(k, i)] *= f;
+                g[(i, k)] /= f;
+                g[(k, i)] /= f;
+                q[(i, k)] *= f;
+                q[(k, i)] *= f;
+            }
+            changed = true;
         }
         if !changed {
             break;

@@ -176,7 +176,8 @@ pub fn are(
     let lu = u11.partial_piv_lu();
     let rcond = rcond_estimate(&lu, u11.as_ref());
     let rtol = opts.rcond_tol.unwrap_or(n as f64 * f64::EPSILON);
-    if !(rcond > rtol) {
+    // rcond is NaN-free by construction (0 for a non-finite estimate).
+    if rcond <= rtol {
         return Err(Error::SingularU11 { rcond });
     }
     let xt = lu.solve_transpose(&u21t);

@@ -108,10 +108,22 @@ pub(crate) fn sign(a: f64, b: f64) -> f64 {
     }
 }
 
-/// `sqrt(x² + y²)` without destructive overflow or underflow.
+/// `sqrt(x² + y²)` without destructive overflow or underflow: the direct formula when both
+/// magnitudes are within 2^±500 (then x² + y² cannot over/underflow and the result is
+/// within 1 ulp), libm's `hypot` otherwise. The QR sweep calls this per reflector, and
+/// libm's exact `hypot` was 12 % of a 32×32 Hamiltonian's Schur decomposition.
 #[inline]
 pub(crate) fn hypot(x: f64, y: f64) -> f64 {
-    x.hypot(y)
+    const LO: f64 = 3.054936363499605e-151; // 2^-500
+    const HI: f64 = 3.273390607896142e150; // 2^500
+    let m = x.abs().max(y.abs());
+    if m < HI && m > LO {
+        (x * x + y * y).sqrt()
+    } else if m == 0.0 {
+        0.0
+    } else {
+        x.hypot(y)
+    }
 }
 
 /// Elementary reflector (dlarfg): given α and x, find τ, β and v (overwriting x) with

@@ -14,12 +14,16 @@
 //! input; every iteration is bounded.
 
 #![warn(missing_docs)]
+// Dense kernels index several arrays with one loop variable; iterator chains would obscure
+// the subscripts that match the references.
+#![allow(clippy::needless_range_loop)]
 
 mod balance;
 mod care;
 mod check;
 mod error;
 mod kernels;
+mod qr;
 mod reorder;
 mod schur;
 mod sylvester;

@@ -65,16 +65,162 @@ pub(crate) fn select_by(t: &Sq, keep: impl Fn(c64) -> bool) -> Vec<bool> {
     let ev = crate::schur::eigenvalues_of(t);
     let mut select = vec![false; t.n];
     for (k, size) in blocks_of(t) {
-        let s = keep(ev[k]);
-        for r in k..k + size {
-            select[r] = s;
-        }
+        select[k..k + size].fill(keep(ev[k]));
     }
     select
 }
 
-/// dtrsen's reordering loop on buffers. Returns the number of selected eigenvalues.
+/// Window size of the blocked reordering: swaps act on a `WINDOW`-row diagonal window only
+/// and their product is applied to the rest of T and Q by one matrix multiply per window
+/// (Kressner, "Block algorithms for reordering standard and generalized Schur forms",
+/// ACM TOMS 32, 2006). Below this size the plain dtrsen loop is used.
+const WINDOW: usize = 48;
+/// Rows of selected eigenvalues moved together through the windows.
+const GROUP: usize = WINDOW / 2;
+
+/// Reorders so the selected blocks lead (dtrsen semantics). Returns the number of selected
+/// eigenvalues.
 pub(crate) fn reorder_sq(t: &mut Sq, q: &mut Sq, select: &[bool]) -> Result<usize> {
+    let n = t.n;
+    if n <= WINDOW {
+        return reorder_unblocked(t, q, select);
+    }
+    // Row-wise selection, kept in step with the rows as blocks move.
+    let mut sel = vec![false; n];
+    for (k, size) in blocks_of(t) {
+        let s = select[k] || (size == 2 && select[k + 1]);
+        sel[k..k + size].fill(s);
+    }
+    let mut ks = 0usize;
+    // The next group: selected blocks from the first one at p1 ≥ ks, spanning fewer than
+    // WINDOW rows and holding at most GROUP selected rows.
+    while let Some(p1) = (ks..n).find(|&k| sel[k]) {
+        let mut rows = 0usize;
+        let mut hi = p1;
+        let mut k = p1;
+        while k < n {
+            let size = if k + 1 < n && t.get(k + 1, k) != 0.0 {
+                2
+            } else {
+                1
+            };
+            if k + size - p1 >= WINDOW {
+                break;
+            }
+            if sel[k] {
+                if rows + size > GROUP {
+                    break;
+                }
+                rows += size;
+                hi = k + size;
+            }
+            k += size;
+        }
+        // Lift the group through windows ending at its last row until it starts at ks.
+        let mut top = p1;
+        loop {
+            let mut lo = ks.max(hi.saturating_sub(WINDOW));
+            if lo > ks && t.get(lo, lo - 1) != 0.0 {
+                lo += 1; // do not cut a 2×2 block
+            }
+            debug_assert!(lo <= top);
+            let local: Vec<bool> = sel[lo..hi].to_vec();
+            reorder_window(t, q, lo, hi, &local)?;
+            sel[lo..lo + rows].fill(true);
+            sel[lo + rows..hi].fill(false);
+            if lo == ks {
+                break;
+            }
+            top = lo;
+            hi = lo + rows;
+        }
+        let _ = top;
+        ks += rows;
+    }
+    Ok(ks)
+}
+
+/// Reorders the diagonal window `lo..hi` of T (selected rows first), accumulating the
+/// swaps in a small orthogonal W, then applies W to the off-window parts of T and to Q:
+/// `T[..lo, w] ← T[..lo, w]·W`, `T[w, hi..] ← Wᵀ·T[w, hi..]`, `Q[:, w] ← Q[:, w]·W`.
+fn reorder_window(t: &mut Sq, q: &mut Sq, lo: usize, hi: usize, select: &[bool]) -> Result<()> {
+    use faer::linalg::matmul::matmul;
+    use faer::reborrow::ReborrowMut;
+    use faer::{Accum, Mat, MatMut, MatRef, Par};
+    let n = t.n;
+    let w = hi - lo;
+    let mut tw = Sq::zeros(w);
+    for j in 0..w {
+        for i in 0..w {
+            tw.set(i, j, t.get(lo + i, lo + j));
+        }
+    }
+    let mut ww = Sq::identity(w);
+    reorder_unblocked(&mut tw, &mut ww, select).map_err(|e| match e {
+        Error::SwapRejected {
+            row,
+            n1,
+            n2,
+            residual,
+            threshold,
+        } => Error::SwapRejected {
+            row: row + lo,
+            n1,
+            n2,
+            residual,
+            threshold,
+        },
+        other => other,
+    })?;
+    for j in 0..w {
+        for i in 0..w {
+            t.set(lo + i, lo + j, tw.get(i, j));
+        }
+    }
+    let wm = MatRef::from_column_major_slice(&ww.d, w, w);
+    {
+        let tm = MatRef::from_column_major_slice(&t.d, n, n);
+        let above = tm.submatrix(0, lo, lo, w).to_owned();
+        let right = tm.submatrix(lo, hi, w, n - hi).to_owned();
+        let mut tmut = MatMut::from_column_major_slice_mut(&mut t.d, n, n);
+        if lo > 0 {
+            matmul(
+                tmut.rb_mut().submatrix_mut(0, lo, lo, w),
+                Accum::Replace,
+                above.as_ref(),
+                wm,
+                1.0,
+                Par::Seq,
+            );
+        }
+        if hi < n {
+            matmul(
+                tmut.rb_mut().submatrix_mut(lo, hi, w, n - hi),
+                Accum::Replace,
+                wm.transpose(),
+                right.as_ref(),
+                1.0,
+                Par::Seq,
+            );
+        }
+    }
+    let qcols: Mat<f64> = MatRef::from_column_major_slice(&q.d, n, n)
+        .submatrix(0, lo, n, w)
+        .to_owned();
+    let mut qm = MatMut::from_column_major_slice_mut(&mut q.d, n, n);
+    matmul(
+        qm.rb_mut().submatrix_mut(0, lo, n, w),
+        Accum::Replace,
+        qcols.as_ref(),
+        wm,
+        1.0,
+        Par::Seq,
+    );
+    Ok(())
+}
+
+/// dtrsen's reordering loop, one swap at a time over the whole matrix.
+fn reorder_unblocked(t: &mut Sq, q: &mut Sq, select: &[bool]) -> Result<usize> {
     let n = t.n;
     let mut ks = 0usize;
     let mut k = 0usize;
@@ -270,7 +416,8 @@ pub(crate) fn swap(t: &mut Sq, q: &mut Sq, j1: usize, n1: usize, n2: usize) -> R
     // The strong residual carries the rounding of two 4×4 products (≲ 32·ε·‖D‖), so its
     // threshold is 10× the weak one (LAPACK dtgex2 uses 20·ε with a more careful product).
     let strong_thresh = 10.0 * thresh;
-    if !(weak <= thresh) {
+    // NaN residuals (from a non-finite block) are rejected too.
+    if weak.is_nan() || weak > thresh {
         return Err(Error::SwapRejected {
             row: j1,
             n1,
@@ -279,7 +426,7 @@ pub(crate) fn swap(t: &mut Sq, q: &mut Sq, j1: usize, n1: usize, n2: usize) -> R
             threshold: thresh,
         });
     }
-    if !(strong <= strong_thresh) {
+    if strong.is_nan() || strong > strong_thresh {
         return Err(Error::SwapRejected {
             row: j1,
             n1,

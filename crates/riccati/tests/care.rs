@@ -240,15 +240,7 @@ fn lightly_damped_plant_near_the_axis() {
 fn defective_and_clustered_open_loop() {
     // A single Jordan block with eigenvalue 1 (defective, unstable) driven at its end.
     let n = 8;
-    let a = Mat::<f64>::from_fn(n, n, |i, j| {
-        if i == j {
-            1.0
-        } else if j == i + 1 {
-            1.0
-        } else {
-            0.0
-        }
-    });
+    let a = Mat::<f64>::from_fn(n, n, |i, j| if i == j || j == i + 1 { 1.0 } else { 0.0 });
     let b = Mat::<f64>::from_fn(n, 1, |i, _| if i == n - 1 { 1.0 } else { 0.0 });
     let q = Mat::<f64>::identity(n, n);
     let sol = care(
@@ -272,7 +264,7 @@ fn defective_and_clustered_open_loop() {
 fn badly_scaled_problem_is_solved_accurately() {
     // Scale states by 10^k (k = −4..4): X transforms as X_s = D⁻¹·X·D⁻¹ for x_s = D·x.
     let (a, b, q, r) = lqr_problem(4242, 9, 2);
-    let d: Vec<f64> = (0..9).map(|i| 10f64.powi(i as i32 - 4)).collect();
+    let d: Vec<f64> = (0..9).map(|i| 10f64.powi(i - 4)).collect();
     let a_s = Mat::<f64>::from_fn(9, 9, |i, j| d[i] * a[(i, j)] / d[j]);
     let b_s = Mat::<f64>::from_fn(9, 2, |i, j| d[i] * b[(i, j)]);
     let q_s = Mat::<f64>::from_fn(9, 9, |i, j| q[(i, j)] / (d[i] * d[j]));

@@ -168,9 +168,7 @@ fn structured_and_hard_matrices() {
     cases.push((
         "hessenberg-zero-subdiag".into(),
         Mat::from_fn(10, 10, |i, j| {
-            if i == j + 1 && i % 3 != 0 {
-                1.0
-            } else if i <= j {
+            if (i == j + 1 && i % 3 != 0) || i <= j {
                 1.0
             } else {
                 0.0

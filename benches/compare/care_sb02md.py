@@ -1,0 +1,49 @@
+#!/usr/bin/env python3
+"""Time SLICOT SB02MD (via slycot) on the CARE problems of benches/riccati.rs.
+
+    pip install 'slycot==0.7.1' 'numpy==2.4.6' 'scipy==1.17.1'
+    python3 benches/compare/care_sb02md.py          # SLICOT side
+    cargo bench --bench riccati -- care              # toolkit side, same problems
+
+Problems: testkit::lqr_problem(1, n, max(1, n // 4)), rebuilt by tests/reference/rng.py.
+SB02MD is given G = B R^-1 B' (formed outside the timed region), as the toolkit's `care`
+forms it inside. Single-threaded BLAS (OPENBLAS_NUM_THREADS=1) for a like-for-like run.
+"""
+
+import os
+import sys
+import timeit
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+
+import numpy as np  # noqa: E402
+import scipy.linalg  # noqa: E402
+import slycot  # noqa: E402
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "tests", "reference"))
+import rng  # noqa: E402
+
+
+def best_of(fn, repeat=7):
+    number = 1
+    while timeit.timeit(fn, number=number) < 0.2:
+        number *= 2
+    return min(timeit.repeat(fn, number=number, repeat=repeat)) / number
+
+
+def main():
+    print(f"slycot {slycot.__version__}, numpy {np.__version__}, scipy {scipy.__version__}")
+    print(f"{'n':>5} {'SB02MD scal=N':>15} {'SB02MD scal=G':>15} {'scipy care':>12}")
+    for n in (4, 16, 64, 128):
+        a, b, q, r = rng.lqr_problem(1, n, max(1, n // 4))
+        g = b @ np.linalg.solve(r, b.T)
+        g = 0.5 * (g + g.T)
+        t_n = best_of(lambda: slycot.sb02md(n, a, g, q, "C", scal="N", sort="S"))
+        t_g = best_of(lambda: slycot.sb02md(n, a, g, q, "C", scal="G", sort="S"))
+        t_s = best_of(lambda: scipy.linalg.solve_continuous_are(a, b, q, r))
+        print(f"{n:>5} {t_n * 1e6:>12.1f} us {t_g * 1e6:>12.1f} us {t_s * 1e6:>9.1f} us")
+
+
+if __name__ == "__main__":
+    main()
