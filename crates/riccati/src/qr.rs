@@ -69,6 +69,9 @@ fn aed_qr(h: &mut Sq, z: &mut Sq) -> QrResult {
     let itmax = 30 * n.max(10);
     let mut kbot = n; // active block is ktop..kbot (exclusive)
     let mut ndfl = 1usize; // iterations since the last deflation
+    let (nsr, nwr) = shifts_and_window(n);
+    let nsr = nsr.min((n - 3) / 6).max(2);
+    let (nsr, nwr) = (nsr - nsr % 2, nwr.min((n - 1) / 3).max(2));
     for _ in 0..itmax {
         if kbot == 0 {
             return Ok(());
@@ -91,13 +94,14 @@ fn aed_qr(h: &mut Sq, z: &mut Sq) -> QrResult {
         }
         let nh = kbot - ktop;
         if nh < NMIN {
-            lahqr(h, z, ktop, kbot - 1)?;
+            small_block(h, z, ktop, kbot)?;
             kbot = ktop;
             ndfl = 1;
             continue;
         }
-        let (nsmax, nw) = shifts_and_window(nh);
-        let nw = nw.min(nh - 1);
+        // As dlaqr0: shift count and window from the order of the whole matrix, capped by
+        // the active block (recomputing them from the shrinking block starves AED).
+        let (nsmax, nw) = (nsr.min(nh - 1), nwr.min(nh - 1));
         let (ld, mut shifts) = aed(h, z, ktop, kbot, nw, smlnum, ulp);
         kbot -= ld;
         if ld > 0 {
@@ -131,6 +135,38 @@ fn aed_qr(h: &mut Sq, z: &mut Sq) -> QrResult {
         }
     }
     Err((kbot.saturating_sub(1), itmax))
+}
+
+/// Finishes a small isolated active block `ktop..kbot` (H(ktop, ktop−1) = 0): its Schur
+/// form is computed on a copy, where the QR sweeps touch only the block (cache-resident),
+/// and the accumulated orthogonal V is applied to the rest of H and to Z by one matrix
+/// multiply (as dlaqr0 does by letting AED take the whole block), instead of dragging every
+/// sweep across full rows of H and all of Z.
+fn small_block(h: &mut Sq, z: &mut Sq, ktop: usize, kbot: usize) -> QrResult {
+    let n = h.n;
+    let jw = kbot - ktop;
+    if jw < 2 {
+        return Ok(());
+    }
+    let mut t = Sq::zeros(jw);
+    for j in 0..jw {
+        for i in 0..(j + 2).min(jw) {
+            t.set(i, j, h.get(ktop + i, ktop + j));
+        }
+    }
+    let mut v = Sq::identity(jw);
+    lahqr(&mut t, &mut v, 0, jw - 1).map_err(|(row, its)| (row + ktop, its))?;
+    for j in 0..jw {
+        for i in 0..jw {
+            h.set(
+                ktop + i,
+                ktop + j,
+                if i > j + 1 { 0.0 } else { t.get(i, j) },
+            );
+        }
+    }
+    apply_window(h, z, &v, ktop, kbot, n);
+    Ok(())
 }
 
 /// The Ahues–Tisseur refinement of the small-subdiagonal test at row k (dlahqr).
@@ -632,7 +668,7 @@ fn sweep(h: &mut Sq, z: &mut Sq, l: usize, m: usize, i: usize, s1: (f64, f64), s
             return;
         }
     }
-    sweep_impl(h, z, l, m, i, s1, s2);
+    sweep_impl::<false>(h, z, l, m, i, s1, s2);
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -646,11 +682,12 @@ unsafe fn sweep_avx2(
     s1: (f64, f64),
     s2: (f64, f64),
 ) {
-    sweep_impl(h, z, l, m, i, s1, s2);
+    sweep_impl::<true>(h, z, l, m, i, s1, s2);
 }
 
+/// `AVX`: use the AVX2 column kernels; only instantiated as `true` inside [`sweep_avx2`].
 #[inline(always)]
-fn sweep_impl(
+fn sweep_impl<const AVX: bool>(
     h: &mut Sq,
     z: &mut Sq,
     l: usize,
@@ -691,16 +728,16 @@ fn sweep_impl(
             let t3 = t1 * v3;
             apply_rows3(&mut h.d, ld, k, k..ld, v2, v3, t1, t2, t3);
             let top = (k + 3).min(i);
-            apply_cols3(&mut h.d, ld, k, 0..top + 1, v2, v3, t1, t2, t3);
-            apply_cols3(&mut z.d, nz, k, 0..nz, v2, v3, t1, t2, t3);
+            apply_cols3::<AVX>(&mut h.d, ld, k, 0..top + 1, v2, v3, t1, t2, t3);
+            apply_cols3::<AVX>(&mut z.d, nz, k, 0..nz, v2, v3, t1, t2, t3);
         } else {
             for j in k..ld {
                 let sum = h.d[k + j * ld] + v2 * h.d[(k + 1) + j * ld];
                 h.d[k + j * ld] -= sum * t1;
                 h.d[(k + 1) + j * ld] -= sum * t2;
             }
-            apply_cols2(&mut h.d, ld, k, 0..i + 1, v2, t1, t2);
-            apply_cols2(&mut z.d, nz, k, 0..nz, v2, t1, t2);
+            apply_cols2::<AVX>(&mut h.d, ld, k, 0..i + 1, v2, t1, t2);
+            apply_cols2::<AVX>(&mut z.d, nz, k, 0..nz, v2, t1, t2);
         }
     }
 }
@@ -731,7 +768,7 @@ fn apply_rows3(
 /// Columns k, k+1, k+2 over rows `rows`: apply I − τ v vᵀ from the right.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn apply_cols3(
+fn apply_cols3<const AVX: bool>(
     d: &mut [f64],
     ld: usize,
     k: usize,
@@ -747,6 +784,12 @@ fn apply_cols3(
     let (c1, rest) = rest.split_at_mut(ld);
     let c2 = &mut rest[..ld];
     let (c0, c1, c2) = (&mut c0[rows.clone()], &mut c1[rows.clone()], &mut c2[rows]);
+    #[cfg(target_arch = "x86_64")]
+    if AVX {
+        // SAFETY: AVX is only true inside `sweep_avx2`, entered after detecting AVX2.
+        unsafe { avx2::cols3(c0, c1, c2, v2, v3, t1, t2, t3) };
+        return;
+    }
     for ((x, y), w) in c0.iter_mut().zip(c1.iter_mut()).zip(c2.iter_mut()) {
         let sum = *x + v2 * *y + v3 * *w;
         *x -= sum * t1;
@@ -757,7 +800,7 @@ fn apply_cols3(
 
 /// Columns k, k+1 over rows `rows`: apply I − τ v vᵀ from the right (v = [1, v2]).
 #[inline(always)]
-fn apply_cols2(
+fn apply_cols2<const AVX: bool>(
     d: &mut [f64],
     ld: usize,
     k: usize,
@@ -770,9 +813,150 @@ fn apply_cols2(
     let (c0, rest) = rest.split_at_mut(ld);
     let c1 = &mut rest[..ld];
     let (c0, c1) = (&mut c0[rows.clone()], &mut c1[rows]);
+    #[cfg(target_arch = "x86_64")]
+    if AVX {
+        // SAFETY: as in `apply_cols3`.
+        unsafe { avx2::cols2(c0, c1, v2, t1, t2) };
+        return;
+    }
     for (x, y) in c0.iter_mut().zip(c1.iter_mut()) {
         let sum = *x + v2 * *y;
         *x -= sum * t1;
         *y -= sum * t2;
+    }
+}
+
+/// AVX2 versions of the column kernels, four rows per instruction. They perform exactly
+/// the scalar operations in the same order (multiply and add separately, no FMA), so the
+/// results are bitwise those of the scalar code.
+#[cfg(target_arch = "x86_64")]
+mod avx2 {
+    use std::arch::x86_64::*;
+
+    /// `sum = x + v2·y + v3·w; x −= sum·t1; y −= sum·t2; w −= sum·t3` elementwise.
+    #[target_feature(enable = "avx2")]
+    #[allow(clippy::too_many_arguments)]
+    pub(super) unsafe fn cols3(
+        x: &mut [f64],
+        y: &mut [f64],
+        w: &mut [f64],
+        v2: f64,
+        v3: f64,
+        t1: f64,
+        t2: f64,
+        t3: f64,
+    ) {
+        let n = x.len().min(y.len()).min(w.len());
+        let (vv2, vv3) = (_mm256_set1_pd(v2), _mm256_set1_pd(v3));
+        let (vt1, vt2, vt3) = (_mm256_set1_pd(t1), _mm256_set1_pd(t2), _mm256_set1_pd(t3));
+        let (px, py, pw) = (x.as_mut_ptr(), y.as_mut_ptr(), w.as_mut_ptr());
+        let mut i = 0;
+        while i + 4 <= n {
+            // SAFETY: i + 4 ≤ n ≤ each slice's length.
+            unsafe {
+                let a = _mm256_loadu_pd(px.add(i));
+                let b = _mm256_loadu_pd(py.add(i));
+                let c = _mm256_loadu_pd(pw.add(i));
+                let sum = _mm256_add_pd(
+                    _mm256_add_pd(a, _mm256_mul_pd(vv2, b)),
+                    _mm256_mul_pd(vv3, c),
+                );
+                _mm256_storeu_pd(px.add(i), _mm256_sub_pd(a, _mm256_mul_pd(sum, vt1)));
+                _mm256_storeu_pd(py.add(i), _mm256_sub_pd(b, _mm256_mul_pd(sum, vt2)));
+                _mm256_storeu_pd(pw.add(i), _mm256_sub_pd(c, _mm256_mul_pd(sum, vt3)));
+            }
+            i += 4;
+        }
+        for j in i..n {
+            let sum = x[j] + v2 * y[j] + v3 * w[j];
+            x[j] -= sum * t1;
+            y[j] -= sum * t2;
+            w[j] -= sum * t3;
+        }
+    }
+
+    /// `sum = x + v2·y; x −= sum·t1; y −= sum·t2` elementwise.
+    #[target_feature(enable = "avx2")]
+    pub(super) unsafe fn cols2(x: &mut [f64], y: &mut [f64], v2: f64, t1: f64, t2: f64) {
+        let n = x.len().min(y.len());
+        let vv2 = _mm256_set1_pd(v2);
+        let (vt1, vt2) = (_mm256_set1_pd(t1), _mm256_set1_pd(t2));
+        let (px, py) = (x.as_mut_ptr(), y.as_mut_ptr());
+        let mut i = 0;
+        while i + 4 <= n {
+            // SAFETY: i + 4 ≤ n ≤ each slice's length.
+            unsafe {
+                let a = _mm256_loadu_pd(px.add(i));
+                let b = _mm256_loadu_pd(py.add(i));
+                let sum = _mm256_add_pd(a, _mm256_mul_pd(vv2, b));
+                _mm256_storeu_pd(px.add(i), _mm256_sub_pd(a, _mm256_mul_pd(sum, vt1)));
+                _mm256_storeu_pd(py.add(i), _mm256_sub_pd(b, _mm256_mul_pd(sum, vt2)));
+            }
+            i += 4;
+        }
+        for j in i..n {
+            let sum = x[j] + v2 * y[j];
+            x[j] -= sum * t1;
+            y[j] -= sum * t2;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn hessenberg_test_matrix(n: usize, seed: u64) -> Sq {
+        let mut state = seed;
+        let mut next = move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 11) as f64) / ((1u64 << 53) as f64) - 0.5
+        };
+        let mut h = Sq::zeros(n);
+        for j in 0..n {
+            for i in 0..(j + 2).min(n) {
+                h.set(i, j, next());
+            }
+        }
+        h
+    }
+
+    #[test]
+    #[cfg(target_arch = "x86_64")]
+    fn avx2_sweep_is_bitwise_the_scalar_sweep() {
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            return;
+        }
+        for n in [5usize, 17, 64] {
+            let h0 = hessenberg_test_matrix(n, n as u64);
+            let (mut h1, mut z1) = (h0.clone(), Sq::identity(n));
+            let (mut h2, mut z2) = (h0.clone(), Sq::identity(n));
+            let shifts = ((0.3, 0.2), (0.3, -0.2));
+            sweep_impl::<false>(&mut h1, &mut z1, 0, 0, n - 1, shifts.0, shifts.1);
+            // SAFETY: AVX2 detected above.
+            unsafe { sweep_avx2(&mut h2, &mut z2, 0, 0, n - 1, shifts.0, shifts.1) };
+            assert_eq!(h1.d, h2.d);
+            assert_eq!(z1.d, z2.d);
+        }
+    }
+
+    #[test]
+    fn aed_path_matches_definition() {
+        // Large enough for AED (n ≥ NMIN); reconstruct H = Z·T·Zᵀ.
+        let n = 150;
+        let h0 = hessenberg_test_matrix(n, 7);
+        let (mut t, mut z) = (h0.clone(), Sq::identity(n));
+        hqr(&mut t, &mut z).unwrap();
+        let (hm, tm, zm) = (h0.to_mat(), t.to_mat(), z.to_mat());
+        let back = &zm * &tm * zm.transpose();
+        let err = (&hm - &back).norm_l2() / hm.norm_l2();
+        assert!(err < 1e-13, "{err:e}");
+        for j in 0..n {
+            for i in j + 2..n {
+                assert_eq!(t.get(i, j), 0.0);
+            }
+        }
     }
 }
