@@ -146,7 +146,7 @@ pub fn are(
             h.set(i + n, j + n, -ab[(j, i)]);
         }
     }
-    let hnorm = h.d.iter().map(|v| v * v).sum::<f64>().sqrt();
+    let hnorm = check::fro(faer::MatRef::from_column_major_slice(&h.d, 2 * n, 2 * n));
     let (mut t, mut u) = schur_sq(h, "H")?;
 
     // No eigenvalue on (or numerically on) the imaginary axis, and exactly n stable ones.

@@ -48,12 +48,17 @@ pub(crate) fn finite(name: &'static str, m: MatRef<'_, f64>) -> Result<()> {
 /// BBᵀ in floating point passes, a genuinely unsymmetric one does not.
 pub(crate) fn symmetric(name: &'static str, m: MatRef<'_, f64>) -> Result<()> {
     let n = m.nrows();
+    // Scaled by the largest entry so that neither sum overflows or underflows.
+    let big = max_abs(m);
+    if big == 0.0 {
+        return Ok(());
+    }
     let (mut diff, mut norm) = (0.0f64, 0.0f64);
     for j in 0..n {
         for i in 0..n {
-            let d = m[(i, j)] - m[(j, i)];
-            diff += d * d;
-            norm += m[(i, j)] * m[(i, j)];
+            let (a, b) = (m[(i, j)] / big, m[(j, i)] / big);
+            diff += (a - b) * (a - b);
+            norm += a * a;
         }
     }
     let asymmetry = if norm > 0.0 {
@@ -73,13 +78,29 @@ pub(crate) fn symmetrise(m: &Mat<f64>) -> Mat<f64> {
     Mat::from_fn(n, n, |i, j| 0.5 * (m[(i, j)] + m[(j, i)]))
 }
 
-/// Frobenius norm.
+/// Largest absolute entry.
+pub(crate) fn max_abs(m: MatRef<'_, f64>) -> f64 {
+    let mut big = 0.0f64;
+    for j in 0..m.ncols() {
+        for i in 0..m.nrows() {
+            big = big.max(m[(i, j)].abs());
+        }
+    }
+    big
+}
+
+/// Frobenius norm, scaled by the largest entry so it overflows only if the result does.
 pub(crate) fn fro(m: MatRef<'_, f64>) -> f64 {
+    let big = max_abs(m);
+    if big == 0.0 || !big.is_finite() {
+        return big;
+    }
     let mut s = 0.0;
     for j in 0..m.ncols() {
         for i in 0..m.nrows() {
-            s += m[(i, j)] * m[(i, j)];
+            let x = m[(i, j)] / big;
+            s += x * x;
         }
     }
-    s.sqrt()
+    big * s.sqrt()
 }

@@ -139,6 +139,12 @@ pub enum Error {
         /// The threshold it fell below.
         threshold: f64,
     },
+    /// The solution exists but does not fit in the floating-point range.
+    #[error("the solution {name} overflows the floating-point range; rescale the problem data")]
+    SolutionOverflow {
+        /// Which solution.
+        name: &'static str,
+    },
 }
 
 /// Shorthand for results of this crate.

@@ -31,8 +31,8 @@ pub fn sylvester(a: MatRef<'_, f64>, b: MatRef<'_, f64>, c: MatRef<'_, f64>) -> 
     // F = Uᵀ·C·V; solve S·Y + Y·T = F; X = U·Y·Vᵀ.
     let (u, v) = (u.to_mat(), v.to_mat());
     let f = u.transpose() * c * &v;
-    let y = solve_quasi_triangular(&s, &t, false, f);
-    Ok(&u * &y * v.transpose())
+    let (y, scale) = solve_quasi_triangular(&s, &t, false, f);
+    finite_solution("X", &u * &y * v.transpose() * faer::Scale(1.0 / scale))
 }
 
 /// Solves the continuous Lyapunov equation `A·X + X·Aᵀ + Q = 0` (MATLAB `lyap(A, Q)`).
@@ -51,10 +51,19 @@ pub fn lyap(a: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Result<Mat<f64>> {
     check_separation(&s, &s, true, 2.0 * check::fro(a))?;
     let u = u.to_mat();
     let f = -(u.transpose() * q * &u);
-    let y = solve_quasi_triangular(&s, &s, true, f);
-    let x = &u * &y * u.transpose();
+    let (y, scale) = solve_quasi_triangular(&s, &s, true, f);
+    let x = finite_solution("X", &u * &y * u.transpose() * faer::Scale(1.0 / scale))?;
     let symmetric = check::symmetric("Q", q).is_ok();
     Ok(if symmetric { check::symmetrise(&x) } else { x })
+}
+
+/// The solution, or [`Error::SolutionOverflow`] if it left the floating-point range.
+fn finite_solution(name: &'static str, x: Mat<f64>) -> Result<Mat<f64>> {
+    if x.norm_max().is_finite() {
+        Ok(x)
+    } else {
+        Err(Error::SolutionOverflow { name })
+    }
 }
 
 /// Rejects a (numerically) singular equation: some λ(S) + μ(T) ≈ 0.
@@ -85,13 +94,15 @@ fn check_separation(s: &Sq, t: &Sq, _transposed: bool, norm: f64) -> Result<()> 
 }
 
 /// Solves `S·Y + Y·op(T) = F` for quasi-triangular S (m×m) and T (n×n), op(T) = T or Tᵀ
-/// (dtrsyl with TRANA = 'N', TRANB = 'N' or 'T', ISGN = +1). Overwrites and returns F.
+/// (dtrsyl with TRANA = 'N', TRANB = 'N' or 'T', ISGN = +1). Overwrites F with Y·scale and
+/// returns it with `scale` ≤ 1, chosen (as dtrsyl's) so that no intermediate overflows.
 pub(crate) fn solve_quasi_triangular(
     s: &Sq,
     t: &Sq,
     transpose_t: bool,
     mut f: Mat<f64>,
-) -> Mat<f64> {
+) -> (Mat<f64>, f64) {
+    let mut total_scale = 1.0f64;
     let m = s.n;
     let sblocks = blocks_of(s);
     let mut tblocks = blocks_of(t);
@@ -158,7 +169,11 @@ pub(crate) fn solve_quasi_triangular(
                 }
             }
             let scale = small_solve(&mut kron, &mut rhs, ks * ls);
-            debug_assert!(scale == 1.0, "Sylvester block solve needed scaling");
+            if scale != 1.0 {
+                // Keep the whole equation consistent: S·Y + Y·T = (total·scale)·F.
+                f *= faer::Scale(scale);
+                total_scale *= scale;
+            }
             for b in 0..ls {
                 for a in 0..ks {
                     f[(k0 + a, l0 + b)] = rhs[a + ks * b];
@@ -167,7 +182,7 @@ pub(crate) fn solve_quasi_triangular(
         }
         done.push((l0, ls));
     }
-    f
+    (f, total_scale)
 }
 
 /// Solves the `dim × dim` system `K·x = b` (K row-major with stride 4, dim ≤ 4) by Gaussian
@@ -219,18 +234,18 @@ pub(crate) fn small_solve(k: &mut [f64; 16], b: &mut [f64; 4], dim: usize) -> f6
             b[i] -= l * b[p];
         }
     }
-    // Scale the right-hand side if the solution could overflow (as dlasy2).
+    // Scale the right-hand side if the solution could overflow: each back-substitution
+    // step divides by a pivot ≥ smin and the factors are ≤ 1 in magnitude after complete
+    // pivoting, so |x| ≤ 2^dim·‖b‖∞/smin; keep that below f64::MAX / 16 (as dlasy2 does).
     let mut scale = 1.0;
-    let bignum = 1.0 / smlnum;
     let bmax = b.iter().take(dim).fold(0.0f64, |a, v| a.max(v.abs()));
-    if 8.0 * smlnum * bmax > smin {
-        scale = (1.0 / 8.0) / bmax.max(f64::MIN_POSITIVE) * smin / smlnum;
-        scale = scale.min(1.0);
+    let limit = f64::MAX / 16.0 / 16.0 * smin.min(1.0);
+    if bmax > limit {
+        scale = limit / bmax;
         for v in b.iter_mut().take(dim) {
             *v *= scale;
         }
     }
-    let _ = bignum;
     let mut x = [0.0f64; 4];
     for i in (0..dim).rev() {
         let mut v = b[i];

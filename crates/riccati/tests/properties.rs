@@ -68,3 +68,45 @@ proptest! {
         let _ = lyap(a.as_ref(), q.as_ref());
     }
 }
+
+/// Entries spanning the whole exponent range, zeros and exact repeats.
+fn extreme_matrix(max_n: usize) -> impl Strategy<Value = Mat<f64>> {
+    let entry = prop_oneof![
+        Just(0.0),
+        Just(1.0),
+        Just(-1.0),
+        (-1.0f64..1.0).prop_map(|x| x * 1e300),
+        (-1.0f64..1.0).prop_map(|x| x * 1e-300),
+        (-1.0f64..1.0).prop_map(|x| x * 1e150),
+        (-1.0f64..1.0),
+    ];
+    (1..=max_n).prop_flat_map(move |n| {
+        prop::collection::vec(entry.clone(), n * n)
+            .prop_map(move |v| Mat::from_fn(n, n, |i, j| v[i + j * n]))
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
+
+    #[test]
+    fn extreme_magnitudes_never_panic(a in extreme_matrix(7), q in extreme_matrix(7)) {
+        // Any outcome but a panic or a hang is acceptable; successes must be finite.
+        if let Ok(s) = schur(a.as_ref()) {
+            prop_assert!(s.t.norm_max().is_finite() && s.q.norm_max().is_finite());
+        }
+        let qs = &q + q.transpose();
+        let g = &a * a.transpose();
+        if qs.nrows() == a.nrows() {
+            if let Ok(sol) = are(a.as_ref(), g.as_ref(), qs.as_ref(), &AreOptions::default()) {
+                prop_assert!(sol.x.norm_max().is_finite());
+            }
+            if let Ok(x) = lyap(a.as_ref(), qs.as_ref()) {
+                prop_assert!(x.norm_max().is_finite());
+            }
+            if let Ok(x) = riccati::sylvester(a.as_ref(), a.as_ref(), qs.as_ref()) {
+                prop_assert!(x.norm_max().is_finite());
+            }
+        }
+    }
+}
