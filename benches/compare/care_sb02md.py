@@ -27,11 +27,15 @@ sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "tests", 
 import rng  # noqa: E402
 
 
-def best_of(fn, repeat=7):
+def median_time(fn, repeat=15):
+    """Median over `repeat` timings of batches lasting about 0.1 s (criterion reports a
+    central estimate too, so the ratio compares like with like)."""
+    import statistics
+
     number = 1
-    while timeit.timeit(fn, number=number) < 0.2:
+    while timeit.timeit(fn, number=number) < 0.1:
         number *= 2
-    return min(timeit.repeat(fn, number=number, repeat=repeat)) / number
+    return statistics.median(timeit.repeat(fn, number=number, repeat=repeat)) / number
 
 
 def rust_times():
@@ -57,15 +61,15 @@ def main():
         a, b, q, r = rng.lqr_problem(1, n, max(1, n // 4))
         g = b @ np.linalg.solve(r, b.T)
         g = 0.5 * (g + g.T)
-        t_n = best_of(lambda: slycot.sb02md(n, a, g, q, "C", scal="N", sort="S"))
-        t_g = best_of(lambda: slycot.sb02md(n, a, g, q, "C", scal="G", sort="S"))
-        t_s = best_of(lambda: scipy.linalg.solve_continuous_are(a, b, q, r))
+        t_n = median_time(lambda: slycot.sb02md(n, a, g, q, "C", scal="N", sort="S"))
+        t_g = median_time(lambda: slycot.sb02md(n, a, g, q, "C", scal="G", sort="S"))
+        t_s = median_time(lambda: scipy.linalg.solve_continuous_are(a, b, q, r))
         slicot[n] = min(t_n, t_g)
         print(f"{n:>5} {t_n * 1e6:>12.1f} us {t_g * 1e6:>12.1f} us {t_s * 1e6:>9.1f} us")
     if "--no-rust" in sys.argv:
         return
     rust = rust_times()
-    print(f"\n{'n':>5} {'toolkit care':>14} {'best SB02MD':>14} {'ratio':>7}")
+    print(f"\n{'n':>5} {'toolkit care':>14} {'SB02MD':>14} {'ratio':>7}")
     for n in sorted(rust):
         print(f"{n:>5} {rust[n] * 1e6:>11.1f} us {slicot[n] * 1e6:>11.1f} us {rust[n] / slicot[n]:>7.2f}")
 

@@ -146,7 +146,7 @@ pub fn are(
             h.set(i + n, j + n, -ab[(j, i)]);
         }
     }
-    let hnorm = check::fro(faer::MatRef::from_column_major_slice(&h.d, 2 * n, 2 * n));
+    let hnorm = check::fro(h.as_ref());
     let (mut t, mut u) = schur_sq(h, "H")?;
 
     // No eigenvalue on (or numerically on) the imaginary axis, and exactly n stable ones.

@@ -2,54 +2,81 @@
 //! reordering: Householder reflectors of order ≤ 3, plane rotations, and the standardisation
 //! of a 2×2 block (LAPACK dlarfg, drot, dlanv2).
 
-/// A square column-major matrix in one contiguous buffer (leading dimension = `n`).
+/// A square column-major matrix in one buffer with leading dimension `ld ≥ n`.
+///
+/// `ld` is padded so that a column stride is never a multiple of 512 bytes: with a
+/// power-of-two stride (n = 128, 256, …) walking along a row maps every element to the same
+/// few L1 cache sets, and the QR sweep's row updates ran 2× slower from conflict misses.
 #[derive(Clone, Debug)]
 pub(crate) struct Sq {
     pub n: usize,
+    pub ld: usize,
     pub d: Vec<f64>,
+}
+
+/// Leading dimension for order n: a multiple of 8 (32-byte aligned columns for AVX) that is
+/// not a multiple of 64 doubles.
+pub(crate) fn padded_ld(n: usize) -> usize {
+    let ld = n.div_ceil(8) * 8;
+    if ld >= 64 && ld % 64 == 0 {
+        ld + 8
+    } else {
+        ld.max(1)
+    }
 }
 
 impl Sq {
     pub fn zeros(n: usize) -> Self {
+        let ld = padded_ld(n);
         Self {
             n,
-            d: vec![0.0; n * n],
+            ld,
+            d: vec![0.0; ld * n],
         }
     }
 
     pub fn identity(n: usize) -> Self {
         let mut s = Self::zeros(n);
         for i in 0..n {
-            s.d[i + i * n] = 1.0;
+            s.set(i, i, 1.0);
         }
         s
     }
 
     pub fn from_mat(m: faer::MatRef<'_, f64>) -> Self {
         let n = m.nrows();
-        let mut d = Vec::with_capacity(n * n);
+        let mut s = Self::zeros(n);
         for j in 0..n {
             for i in 0..n {
-                d.push(m[(i, j)]);
+                s.set(i, j, m[(i, j)]);
             }
         }
-        Self { n, d }
+        s
     }
 
     pub fn to_mat(&self) -> faer::Mat<f64> {
-        let n = self.n;
-        faer::Mat::from_fn(n, n, |i, j| self.d[i + j * n])
+        faer::Mat::from_fn(self.n, self.n, |i, j| self.get(i, j))
+    }
+
+    /// A faer view of the n×n matrix.
+    pub fn as_ref(&self) -> faer::MatRef<'_, f64> {
+        faer::MatRef::from_column_major_slice_with_stride(&self.d, self.n, self.n, self.ld)
+    }
+
+    /// A mutable faer view of the n×n matrix.
+    pub fn as_mut(&mut self) -> faer::MatMut<'_, f64> {
+        faer::MatMut::from_column_major_slice_with_stride_mut(&mut self.d, self.n, self.n, self.ld)
     }
 
     #[inline(always)]
     pub fn get(&self, i: usize, j: usize) -> f64 {
-        self.d[i + j * self.n]
+        self.d[i + j * self.ld]
     }
 
     #[inline(always)]
     pub fn set(&mut self, i: usize, j: usize, v: f64) {
-        let n = self.n;
-        self.d[i + j * n] = v;
+        let ld = self.ld;
+        self.d[i + j * ld] = v;
     }
 
     /// Rows `r1`, `r2`, columns `cols`: `[x; y] ← [c s; −s c]·[x; y]` (drot on rows).
@@ -62,12 +89,12 @@ impl Sq {
         c: f64,
         s: f64,
     ) {
-        let n = self.n;
+        let ld = self.ld;
         for j in cols {
-            let x = self.d[r1 + j * n];
-            let y = self.d[r2 + j * n];
-            self.d[r1 + j * n] = c * x + s * y;
-            self.d[r2 + j * n] = c * y - s * x;
+            let x = self.d[r1 + j * ld];
+            let y = self.d[r2 + j * ld];
+            self.d[r1 + j * ld] = c * x + s * y;
+            self.d[r2 + j * ld] = c * y - s * x;
         }
     }
 
@@ -81,13 +108,13 @@ impl Sq {
         c: f64,
         s: f64,
     ) {
-        let n = self.n;
+        let ld = self.ld;
         let (lo, hi) = if c1 < c2 { (c1, c2) } else { (c2, c1) };
-        let (a, b) = self.d.split_at_mut(hi * n);
+        let (a, b) = self.d.split_at_mut(hi * ld);
         let (x, y) = if c1 < c2 {
-            (&mut a[lo * n..lo * n + n], &mut b[..n])
+            (&mut a[lo * ld..lo * ld + ld], &mut b[..ld])
         } else {
-            (&mut b[..n], &mut a[lo * n..lo * n + n])
+            (&mut b[..ld], &mut a[lo * ld..lo * ld + ld])
         };
         for i in rows {
             let xi = x[i];

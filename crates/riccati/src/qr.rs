@@ -373,14 +373,14 @@ fn bottom_shifts(h: &Sq, kbot: usize) -> Vec<(f64, f64)> {
 fn apply_window(h: &mut Sq, z: &mut Sq, v: &Sq, kwtop: usize, kbot: usize, n: usize) {
     use faer::linalg::matmul::matmul;
     use faer::reborrow::ReborrowMut;
-    use faer::{Accum, MatMut, MatRef, Par};
+    use faer::{Accum, Par};
     let jw = kbot - kwtop;
-    let vm = MatRef::from_column_major_slice(&v.d, jw, jw);
+    let vm = v.as_ref();
     {
-        let hm = MatRef::from_column_major_slice(&h.d, n, n);
+        let hm = h.as_ref();
         let above = hm.submatrix(0, kwtop, kwtop, jw).to_owned();
         let right = hm.submatrix(kwtop, kbot, jw, n - kbot).to_owned();
-        let mut hmut = MatMut::from_column_major_slice_mut(&mut h.d, n, n);
+        let mut hmut = h.as_mut();
         if kwtop > 0 {
             matmul(
                 hmut.rb_mut().submatrix_mut(0, kwtop, kwtop, jw),
@@ -402,10 +402,8 @@ fn apply_window(h: &mut Sq, z: &mut Sq, v: &Sq, kwtop: usize, kbot: usize, n: us
             );
         }
     }
-    let zcols = MatRef::from_column_major_slice(&z.d, n, n)
-        .submatrix(0, kwtop, n, jw)
-        .to_owned();
-    let mut zm = MatMut::from_column_major_slice_mut(&mut z.d, n, n);
+    let zcols = z.as_ref().submatrix(0, kwtop, n, jw).to_owned();
+    let mut zm = z.as_mut();
     matmul(
         zm.rb_mut().submatrix_mut(0, kwtop, n, jw),
         Accum::Replace,
@@ -439,7 +437,7 @@ fn reflect_right(m: &mut Sq, u: &[f64], tau: f64, c0: usize, rows: core::ops::Ra
     if tau == 0.0 {
         return;
     }
-    let ld = m.n;
+    let ld = m.ld;
     for i in rows {
         let s: f64 = u
             .iter()
@@ -482,7 +480,8 @@ pub(crate) fn lahqr(h: &mut Sq, z: &mut Sq, ilo: usize, ihi: usize) -> QrResult 
     if ihi <= ilo {
         return Ok(());
     }
-    let ld = h.n;
+    let ld = h.ld;
+    let n = h.n;
     let ulp = f64::EPSILON;
     let safmin = f64::MIN_POSITIVE;
     let nh = ihi - ilo + 1;
@@ -583,8 +582,8 @@ pub(crate) fn lahqr(h: &mut Sq, z: &mut Sq, ilo: usize, ihi: usize) -> QrResult 
             h.d[(i - 1) + i * ld] = s.b;
             h.d[i + (i - 1) * ld] = s.c;
             h.d[i + i * ld] = s.d;
-            if i + 1 < ld {
-                h.rot_rows(i - 1, i, i + 1..ld, s.cs, s.sn);
+            if i + 1 < n {
+                h.rot_rows(i - 1, i, i + 1..n, s.cs, s.sn);
             }
             h.rot_cols(i - 1, i, 0..i - 1, s.cs, s.sn);
             z.rot_cols(i - 1, i, 0..z.n, s.cs, s.sn);
@@ -627,7 +626,7 @@ fn wilkinson_shifts(h11: f64, h12: f64, h21: f64, h22: f64) -> ((f64, f64), (f64
 /// First column of (H − σ1)(H − σ2) at row m, scaled (dlaqr1 / dlahqr).
 #[inline]
 fn first_column(h: &Sq, m: usize, s1: (f64, f64), s2: (f64, f64)) -> [f64; 3] {
-    let ld = h.n;
+    let ld = h.ld;
     let (rt1r, rt1i) = s1;
     let (rt2r, rt2i) = s2;
     let hmm = h.d[m + m * ld];
@@ -696,8 +695,8 @@ fn sweep_impl<const AVX: bool>(
     s1: (f64, f64),
     s2: (f64, f64),
 ) {
-    let ld = h.n;
-    let nz = z.n;
+    let (n, ld) = (h.n, h.ld);
+    let (nz, zld) = (z.n, z.ld);
     let mut v = first_column(h, m, s1, s2);
     for k in m..i {
         let nr = 3.min(i - k + 1);
@@ -726,18 +725,18 @@ fn sweep_impl<const AVX: bool>(
         if nr == 3 {
             let v3 = v[2];
             let t3 = t1 * v3;
-            apply_rows3(&mut h.d, ld, k, k..ld, v2, v3, t1, t2, t3);
+            apply_rows3(&mut h.d, ld, k, k..n, v2, v3, t1, t2, t3);
             let top = (k + 3).min(i);
             apply_cols3::<AVX>(&mut h.d, ld, k, 0..top + 1, v2, v3, t1, t2, t3);
-            apply_cols3::<AVX>(&mut z.d, nz, k, 0..nz, v2, v3, t1, t2, t3);
+            apply_cols3::<AVX>(&mut z.d, zld, k, 0..nz, v2, v3, t1, t2, t3);
         } else {
-            for j in k..ld {
+            for j in k..n {
                 let sum = h.d[k + j * ld] + v2 * h.d[(k + 1) + j * ld];
                 h.d[k + j * ld] -= sum * t1;
                 h.d[(k + 1) + j * ld] -= sum * t2;
             }
             apply_cols2::<AVX>(&mut h.d, ld, k, 0..i + 1, v2, t1, t2);
-            apply_cols2::<AVX>(&mut z.d, nz, k, 0..nz, v2, t1, t2);
+            apply_cols2::<AVX>(&mut z.d, zld, k, 0..nz, v2, t1, t2);
         }
     }
 }

@@ -146,7 +146,7 @@ pub(crate) fn reorder_sq(t: &mut Sq, q: &mut Sq, select: &[bool]) -> Result<usiz
 fn reorder_window(t: &mut Sq, q: &mut Sq, lo: usize, hi: usize, select: &[bool]) -> Result<()> {
     use faer::linalg::matmul::matmul;
     use faer::reborrow::ReborrowMut;
-    use faer::{Accum, Mat, MatMut, MatRef, Par};
+    use faer::{Accum, Mat, Par};
     let n = t.n;
     let w = hi - lo;
     let mut tw = Sq::zeros(w);
@@ -177,12 +177,12 @@ fn reorder_window(t: &mut Sq, q: &mut Sq, lo: usize, hi: usize, select: &[bool])
             t.set(lo + i, lo + j, tw.get(i, j));
         }
     }
-    let wm = MatRef::from_column_major_slice(&ww.d, w, w);
+    let wm = ww.as_ref();
     {
-        let tm = MatRef::from_column_major_slice(&t.d, n, n);
+        let tm = t.as_ref();
         let above = tm.submatrix(0, lo, lo, w).to_owned();
         let right = tm.submatrix(lo, hi, w, n - hi).to_owned();
-        let mut tmut = MatMut::from_column_major_slice_mut(&mut t.d, n, n);
+        let mut tmut = t.as_mut();
         if lo > 0 {
             matmul(
                 tmut.rb_mut().submatrix_mut(0, lo, lo, w),
@@ -204,10 +204,8 @@ fn reorder_window(t: &mut Sq, q: &mut Sq, lo: usize, hi: usize, select: &[bool])
             );
         }
     }
-    let qcols: Mat<f64> = MatRef::from_column_major_slice(&q.d, n, n)
-        .submatrix(0, lo, n, w)
-        .to_owned();
-    let mut qm = MatMut::from_column_major_slice_mut(&mut q.d, n, n);
+    let qcols: Mat<f64> = q.as_ref().submatrix(0, lo, n, w).to_owned();
+    let mut qm = q.as_mut();
     matmul(
         qm.rb_mut().submatrix_mut(0, lo, n, w),
         Accum::Replace,
@@ -446,8 +444,8 @@ pub(crate) fn swap(t: &mut Sq, q: &mut Sq, j1: usize, n1: usize, n2: usize) -> R
             t.set(j1 + i, j, *tv);
         }
     }
-    apply_right(&mut t.d, n, j1, nd, 0..j1, &u);
-    apply_right(&mut q.d, n, j1, nd, 0..n, &u);
+    apply_right(&mut t.d, t.ld, j1, nd, 0..j1, &u);
+    apply_right(&mut q.d, q.ld, j1, nd, 0..n, &u);
     for i in 0..nd {
         for j in 0..nd {
             t.set(j1 + i, j1 + j, clean[i][j]);

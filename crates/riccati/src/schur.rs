@@ -127,7 +127,6 @@ fn hessenberg(h: &mut Sq) -> Sq {
     if n <= 2 {
         return Sq::identity(n);
     }
-    let mut a = h.to_mat();
     let bs = faer::linalg::qr::no_pivoting::factor::recommended_block_size::<f64>(n - 1, n - 1);
     let mut householder = Mat::<f64>::zeros(bs, n - 1);
     let req = faer::linalg::evd::hessenberg::hessenberg_in_place_scratch::<f64>(
@@ -144,25 +143,26 @@ fn hessenberg(h: &mut Sq) -> Sq {
     let mut buf = MemBuffer::new(req);
     let stack = MemStack::new(&mut buf);
     faer::linalg::evd::hessenberg::hessenberg_in_place(
-        a.as_mut(),
+        h.as_mut(),
         householder.as_mut(),
         Par::Seq,
         stack,
         Default::default(),
     );
-    let mut q = Mat::<f64>::identity(n, n);
+    let mut q = Sq::identity(n);
     faer::linalg::householder::apply_block_householder_sequence_on_the_right_in_place_with_conj(
-        a.as_ref().submatrix(1, 0, n - 1, n - 1),
+        h.as_ref().submatrix(1, 0, n - 1, n - 1),
         householder.as_ref(),
         faer::Conj::No,
         q.as_mut().submatrix_mut(1, 1, n - 1, n - 1),
         Par::Seq,
         stack,
     );
+    // The reflectors were stored below the subdiagonal; H is what remains.
     for j in 0..n {
-        for i in 0..n {
-            h.set(i, j, if i > j + 1 { 0.0 } else { a[(i, j)] });
+        for i in j + 2..n {
+            h.set(i, j, 0.0);
         }
     }
-    Sq::from_mat(q.as_ref())
+    q
 }
