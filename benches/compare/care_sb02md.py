@@ -66,6 +66,10 @@ def main():
         t_s = median_time(lambda: scipy.linalg.solve_continuous_are(a, b, q, r))
         slicot[n] = min(t_n, t_g)
         print(f"{n:>5} {t_n * 1e6:>12.1f} us {t_g * 1e6:>12.1f} us {t_s * 1e6:>9.1f} us")
+    print(f"\n{'n':>5} {'LAPACK dgees (scipy schur)':>28}   # the schur/N bench's matrices")
+    for n in (4, 16, 64, 128):
+        a = rng.Rng(n).mat(n, n)
+        print(f"{n:>5} {median_time(lambda: scipy.linalg.schur(a)) * 1e6:>25.1f} us")
     if "--no-rust" in sys.argv:
         return
     rust = rust_times()
