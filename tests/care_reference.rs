@@ -1,9 +1,9 @@
-//! CARE against SLICOT: stabilising solutions recorded from SB02MD (slycot) and
+//! CARE and DARE against SLICOT: stabilising solutions recorded from SB02MD (slycot) and
 //! cross-checked with scipy by `tests/reference/care_slicot.py`; the problems are rebuilt
 //! bit-for-bit from their seeds by `testkit` (Python twin: `tests/reference/rng.py`).
 
 use faer::Mat;
-use hinf_toolkit::riccati::{are, care, AreOptions, Error};
+use hinf_toolkit::riccati::{are, care, dare, AreOptions, Error};
 use serde_json::Value;
 use testkit::{fro, fro_diff, hinf_are_problem, lqr_problem};
 
@@ -24,10 +24,10 @@ fn matrix(v: &Value) -> Mat<f64> {
 }
 
 #[test]
-fn care_agrees_with_slicot_sb02md_to_1e_10() {
+fn care_and_dare_agree_with_slicot_sb02md_to_1e_10() {
     let data = load();
     let cases = data["cases"].as_array().unwrap();
-    let (mut lqr, mut hinf, mut none) = (0, 0, 0);
+    let (mut lqr, mut hinf, mut none, mut ndare) = (0, 0, 0, 0);
     let mut worst: f64 = 0.0;
     for case in cases {
         let seed = case["seed"].as_u64().unwrap();
@@ -86,12 +86,34 @@ fn care_agrees_with_slicot_sb02md_to_1e_10() {
                 }
                 none += 1;
             }
+            "dare" => {
+                let m = case["m"].as_u64().unwrap() as usize;
+                let (a, b, q, r) = lqr_problem(seed, n, m);
+                let sol = dare(
+                    a.as_ref(),
+                    b.as_ref(),
+                    q.as_ref(),
+                    r.as_ref(),
+                    None,
+                    &AreOptions::default(),
+                )
+                .unwrap_or_else(|e| panic!("dare seed {seed}: {e}"));
+                let x_ref = matrix(&case["x"]);
+                let rel = fro_diff(&sol.x, &x_ref) / fro(&x_ref);
+                worst = worst.max(rel);
+                assert!(
+                    rel <= 1e-10,
+                    "dare n = {n} seed {seed}: relative difference {rel:e}"
+                );
+                assert!(sol.poles.iter().all(|p| p.norm() < 1.0));
+                ndare += 1;
+            }
             k => panic!("unknown case kind {k}"),
         }
     }
     assert!(
-        lqr >= 15 && hinf >= 20 && none >= 3,
-        "cases: {lqr} lqr, {hinf} hinf, {none} without solution"
+        lqr >= 15 && hinf >= 20 && none >= 3 && ndare >= 6,
+        "cases: {lqr} lqr, {hinf} hinf, {none} without solution, {ndare} dare"
     );
     eprintln!("worst relative difference from SB02MD: {worst:e}");
 }

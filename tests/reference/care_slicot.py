@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Record stabilising CARE solutions from SLICOT SB02MD (through slycot) and scipy.
+"""Record stabilising CARE and DARE solutions from SLICOT SB02MD (slycot) and scipy.
 
 Regenerate with:   pip install 'slycot==0.7.1' 'scipy==1.17.1' 'numpy==2.4.6'
                    python3 tests/reference/care_slicot.py
@@ -78,8 +78,31 @@ def main():
             cases.append({"kind": "hinf", "seed": seed_id, "n": n, "x": x.tolist(),
                           "sb02md_rcond": rcond, "residual": res})
             print(f"hinf n={n:3d} seed={seed_id}: residual {res:.1e}")
+    for n, m in [(2, 1), (4, 2), (8, 2), (16, 4), (32, 8), (64, 16), (128, 32)]:
+        seed_id = 70_000_000 + 10_000 * n + 100 * m
+        a, b, q, r = rng.lqr_problem(seed_id, n, m)
+        g = b @ np.linalg.solve(r, b.T)
+        g = 0.5 * (g + g.T)
+        # With HINV = 'D' and SORT = 'S' slycot 0.7.1 returns the anti-stabilising solution
+        # (closed loop outside the unit circle); HINV = 'I' (the inverse symplectic matrix)
+        # with SORT = 'S' gives the stabilising one, checked below.
+        x, rcond, w, _, _, _ = slycot.sb02md(n, a.copy(), g.copy(), q.copy(), "D", hinv="I",
+                                             scal="G", sort="S")
+        xs = scipy.linalg.solve_discrete_are(a, b, q, r)
+        agree = np.linalg.norm(x - xs) / np.linalg.norm(x)
+        k = np.linalg.solve(r + b.T @ x @ b, b.T @ x @ a)
+        res_m = a.T @ x @ a - x - a.T @ x @ b @ k + q
+        res = np.linalg.norm(res_m) / (np.linalg.norm(a.T @ x @ a) + np.linalg.norm(x)
+                                       + np.linalg.norm(a.T @ x @ b @ k) + np.linalg.norm(q))
+        radius = np.abs(np.linalg.eigvals(a - b @ k)).max()
+        if agree > 1e-10 or res > 1e-10 or radius >= 1:
+            print(f"skip dare n={n} seed={seed_id}: scipy vs SB02MD {agree:.1e}, residual {res:.1e}")
+            continue
+        cases.append({"kind": "dare", "seed": seed_id, "n": n, "m": m, "x": x.tolist(),
+                      "sb02md_rcond": rcond, "scipy_vs_sb02md": agree, "residual": res})
+        print(f"dare n={n:3d} m={m} seed={seed_id}: residual {res:.1e}, scipy agreement {agree:.1e}")
     out = {
-        "source": "SLICOT SB02MD via slycot %s (scal='G', sort='S'); LQR cases cross-checked with scipy %s"
+        "source": "SLICOT SB02MD via slycot %s (scal='G', sort='S'); LQR and DARE cases cross-checked with scipy %s"
                   % (slycot.__version__, scipy.__version__),
         "generator": "tests/reference/care_slicot.py",
         "cases": cases,

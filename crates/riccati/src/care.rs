@@ -170,21 +170,14 @@ pub fn are(
     debug_assert_eq!(m, n);
     let poles: Vec<c64> = eigenvalues_of(&t).into_iter().take(n).collect();
 
-    // X = U21·U11⁻¹ ⇔ U11ᵀ·Xᵀ = U21ᵀ.
-    let u11 = Mat::from_fn(n, n, |i, j| u.get(i, j));
-    let u21t = Mat::from_fn(n, n, |i, j| u.get(n + j, i));
-    let lu = u11.partial_piv_lu();
-    let rcond = rcond_estimate(&lu, u11.as_ref());
-    let rtol = opts.rcond_tol.unwrap_or(n as f64 * f64::EPSILON);
-    // rcond is NaN-free by construction (0 for a non-finite estimate).
-    if rcond <= rtol {
-        return Err(Error::SingularU11 { rcond });
-    }
-    let xt = lu.solve_transpose(&u21t);
+    let (xt, rcond) = graph_solution(&u, n, opts.rcond_tol)?;
     // Undo scaling and balancing: X = σ·D⁻¹·X_bal·D⁻¹, symmetrised.
     let x = Mat::from_fn(n, n, |i, j| {
         sigma * 0.5 * (xt[(i, j)] + xt[(j, i)]) / (d[i] * d[j])
     });
+    if !x.norm_max().is_finite() {
+        return Err(Error::SolutionOverflow { name: "X" });
+    }
     let residual = are_residual(a, g, q, x.as_ref());
     Ok(AreSolution {
         x,
@@ -192,6 +185,23 @@ pub fn are(
         rcond,
         poles,
     })
+}
+
+/// `Xᵀ` with `X = U₂₁·U₁₁⁻¹` from the leading n Schur vectors `[U₁₁; U₂₁]` of a 2n×2n
+/// matrix (the graph of X spans them), and the reciprocal condition estimate of U₁₁.
+/// Fails with [`Error::SingularU11`] below `rcond_tol` (default n·ε).
+pub(crate) fn graph_solution(u: &Sq, n: usize, rcond_tol: Option<f64>) -> Result<(Mat<f64>, f64)> {
+    // X = U21·U11⁻¹ ⇔ U11ᵀ·Xᵀ = U21ᵀ.
+    let u11 = Mat::from_fn(n, n, |i, j| u.get(i, j));
+    let u21t = Mat::from_fn(n, n, |i, j| u.get(n + j, i));
+    let lu = u11.partial_piv_lu();
+    let rcond = check::rcond_estimate(&lu, u11.as_ref());
+    let rtol = rcond_tol.unwrap_or(n as f64 * f64::EPSILON);
+    // rcond is NaN-free by construction (0 for a non-finite estimate).
+    if rcond <= rtol {
+        return Err(Error::SingularU11 { rcond });
+    }
+    Ok((lu.solve_transpose(&u21t), rcond))
 }
 
 /// Relative residual `‖AᵀX + XA − XGX + Q‖_F / (2‖AᵀX‖_F + ‖XGX‖_F + ‖Q‖_F)` of a
@@ -284,58 +294,4 @@ pub fn care(
         rcond: sol.rcond,
         poles: sol.poles,
     })
-}
-
-/// Reciprocal 1-norm condition estimate `1/(‖M‖₁·‖M⁻¹‖₁)` from an LU factorisation, with
-/// Hager's estimator for ‖M⁻¹‖₁ (Higham, *Accuracy and Stability*, Alg. 15.1; ≤ 5 steps).
-pub(crate) fn rcond_estimate(
-    lu: &faer::linalg::solvers::PartialPivLu<f64>,
-    m: MatRef<'_, f64>,
-) -> f64 {
-    let n = m.nrows();
-    let mut mnorm = 0.0f64;
-    for j in 0..n {
-        mnorm = mnorm.max((0..n).map(|i| m[(i, j)].abs()).sum());
-    }
-    if mnorm == 0.0 {
-        return 0.0;
-    }
-    let mut x = Mat::<f64>::from_fn(n, 1, |_, _| 1.0 / n as f64);
-    let mut est = 0.0f64;
-    let mut last_j = usize::MAX;
-    for _ in 0..5 {
-        let y = lu.solve(&x);
-        let ynorm: f64 = (0..n).map(|i| y[(i, 0)].abs()).sum();
-        if !ynorm.is_finite() {
-            return 0.0;
-        }
-        if ynorm <= est {
-            break;
-        }
-        est = ynorm;
-        let xi = Mat::<f64>::from_fn(n, 1, |i, _| if y[(i, 0)] >= 0.0 { 1.0 } else { -1.0 });
-        let z = lu.solve_transpose(&xi);
-        let (j, zmax) = (0..n)
-            .map(|i| (i, z[(i, 0)].abs()))
-            .fold((0, -1.0), |acc, v| if v.1 > acc.1 { v } else { acc });
-        let ztx: f64 = (0..n).map(|i| z[(i, 0)] * x[(i, 0)]).sum();
-        if zmax <= ztx || j == last_j {
-            break;
-        }
-        last_j = j;
-        x = Mat::zeros(n, 1);
-        x[(j, 0)] = 1.0;
-    }
-    // Higham's alternative estimate guards against Hager's underestimation.
-    let alt = Mat::<f64>::from_fn(n, 1, |i, _| {
-        let s = if i % 2 == 0 { 1.0 } else { -1.0 };
-        s * (1.0 + i as f64 / (n.max(2) - 1) as f64)
-    });
-    let y = lu.solve(&alt);
-    let alt_est = 2.0 * (0..n).map(|i| y[(i, 0)].abs()).sum::<f64>() / (3.0 * n as f64);
-    let inv_norm = est.max(alt_est);
-    if !inv_norm.is_finite() || inv_norm == 0.0 {
-        return 0.0;
-    }
-    1.0 / (mnorm * inv_norm)
 }

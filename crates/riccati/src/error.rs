@@ -139,6 +139,32 @@ pub enum Error {
         /// The threshold it fell below.
         threshold: f64,
     },
+    /// The symplectic matrix of a discrete Riccati equation has an eigenvalue on, or too
+    /// near, the unit circle, so no stabilising solution exists.
+    #[error(
+        "the symplectic matrix has an eigenvalue {eigenvalue} on or too near the unit circle \
+         (||λ| − 1| = {distance:.3e} ≤ {threshold:.3e}): the discrete Riccati equation has no \
+         stabilising solution; check that (A, B) is stabilisable and (C, A) has no unobservable \
+         modes on the unit circle"
+    )]
+    UnitCircleEigenvalue {
+        /// The offending eigenvalue.
+        eigenvalue: c64,
+        /// Its distance ||λ| − 1| from the unit circle.
+        distance: f64,
+        /// The threshold it fell below.
+        threshold: f64,
+    },
+    /// A matrix that the method must invert is singular to working precision.
+    #[error("matrix {name} is singular to working precision (rcond = {rcond:.3e}); {hint}")]
+    Singular {
+        /// Which matrix.
+        name: &'static str,
+        /// Reciprocal 1-norm condition estimate.
+        rcond: f64,
+        /// What to do about it.
+        hint: &'static str,
+    },
     /// The solution exists but does not fit in the floating-point range.
     #[error("the solution {name} overflows the floating-point range; rescale the problem data")]
     SolutionOverflow {

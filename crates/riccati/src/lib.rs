@@ -6,6 +6,7 @@
 //! - [`are`]: the algebraic Riccati equation `AᵀX + XA − XGX + Q = 0` with symmetric,
 //!   possibly indefinite G (Laub's Hamiltonian/Schur method), and [`care`], the LQR form of
 //!   MATLAB and python-control;
+//! - [`dare`]: the discrete-time LQR Riccati equation (Schur method on the symplectic matrix);
 //! - [`lyap`] and [`sylvester`]: Bartels–Stewart;
 //! - [`balance`]: Parlett–Reinsch balancing.
 //!
@@ -21,6 +22,7 @@
 mod balance;
 mod care;
 mod check;
+mod dare;
 mod error;
 mod kernels;
 mod qr;
@@ -30,6 +32,7 @@ mod sylvester;
 
 pub use balance::{balance, Balanced};
 pub use care::{are, are_residual, care, AreOptions, AreSolution, CareSolution};
+pub use dare::{dare, DareSolution};
 pub use error::{Error, Result};
 pub use reorder::ordschur;
 pub use schur::{schur, Schur};
