@@ -96,20 +96,7 @@ pub fn are(
     check::finite("Q", q)?;
     check::symmetric("G", g)?;
     check::symmetric("Q", q)?;
-    if let Some(t) = opts.rcond_tol {
-        if !(t.is_finite() && t >= 0.0) {
-            return Err(Error::InvalidArgument {
-                name: "rcond_tol",
-                reason: format!("must be finite and ≥ 0, got {t}"),
-            });
-        }
-    }
-    if !(opts.imag_axis_tol.is_finite() && opts.imag_axis_tol >= 0.0) {
-        return Err(Error::InvalidArgument {
-            name: "imag_axis_tol",
-            reason: format!("must be finite and ≥ 0, got {}", opts.imag_axis_tol),
-        });
-    }
+    opts.validate()?;
     if n == 0 {
         return Ok(AreSolution {
             x: Mat::zeros(0, 0),
@@ -118,66 +105,23 @@ pub fn are(
             poles: Vec::new(),
         });
     }
-    let (mut ab, mut gb, mut qb) = (
-        check::symmetrise(&a.to_owned()),
+    let p = Prepared::new(
+        a.to_owned(),
         check::symmetrise(&g.to_owned()),
         check::symmetrise(&q.to_owned()),
+        opts,
     );
-    ab.as_mut().copy_from(a);
-    let d = if opts.balance {
-        balance_hamiltonian(&mut ab, &mut gb, &mut qb)
-    } else {
-        vec![1.0; n]
-    };
-    let (gn, qn) = (check::fro(gb.as_ref()), check::fro(qb.as_ref()));
-    let sigma = if opts.scale && gn > 0.0 && qn > 0.0 {
-        (qn / gn).sqrt()
-    } else {
-        1.0
-    };
-
-    // H = [A, −σG; −Q/σ, −Aᵀ].
+    // H = [A, −σG; −Q/σ, −Aᵀ] (σ already applied to G and Q).
     let mut h = Sq::zeros(2 * n);
     for j in 0..n {
         for i in 0..n {
-            h.set(i, j, ab[(i, j)]);
-            h.set(i, j + n, -sigma * gb[(i, j)]);
-            h.set(i + n, j, -qb[(i, j)] / sigma);
-            h.set(i + n, j + n, -ab[(j, i)]);
+            h.set(i, j, p.a[(i, j)]);
+            h.set(i, j + n, -p.g[(i, j)]);
+            h.set(i + n, j, -p.q[(i, j)]);
+            h.set(i + n, j + n, -p.a[(j, i)]);
         }
     }
-    let hnorm = check::fro(h.as_ref());
-    let (mut t, mut u) = schur_sq(h, "H")?;
-
-    // No eigenvalue on (or numerically on) the imaginary axis, and exactly n stable ones.
-    let ev = eigenvalues_of(&t);
-    let threshold = opts.imag_axis_tol * hnorm;
-    let nearest = ev
-        .iter()
-        .copied()
-        .min_by(|x, y| x.re.abs().total_cmp(&y.re.abs()))
-        .expect("n ≥ 1");
-    let nstable = ev.iter().filter(|l| l.re < 0.0).count();
-    if nearest.re.abs() <= threshold || nstable != n {
-        return Err(Error::ImaginaryAxisEigenvalue {
-            eigenvalue: nearest,
-            distance: nearest.re.abs(),
-            threshold,
-        });
-    }
-    let select = select_by(&t, |l| l.re < 0.0);
-    let m = reorder_sq(&mut t, &mut u, &select)?;
-    debug_assert_eq!(m, n);
-    let poles: Vec<c64> = eigenvalues_of(&t).into_iter().take(n).collect();
-
-    let (xt, rcond) = graph_solution(&u, n, opts.rcond_tol)?;
-    // Undo scaling and balancing: X = σ·D⁻¹·X_bal·D⁻¹, symmetrised.
-    let x = Mat::from_fn(n, n, |i, j| {
-        sigma * 0.5 * (xt[(i, j)] + xt[(j, i)]) / (d[i] * d[j])
-    });
-    if !x.norm_max().is_finite() {
-        return Err(Error::SolutionOverflow { name: "X" });
-    }
+    let (x, rcond, poles) = p.solve(h, "H", Spectrum::LeftHalfPlane, opts)?;
     let residual = are_residual(a, g, q, x.as_ref());
     Ok(AreSolution {
         x,
@@ -185,6 +129,182 @@ pub fn are(
         rcond,
         poles,
     })
+}
+
+impl AreOptions {
+    /// Rejects tolerances that are negative, NaN or infinite.
+    pub(crate) fn validate(&self) -> Result<()> {
+        if let Some(t) = self.rcond_tol {
+            if !(t.is_finite() && t >= 0.0) {
+                return Err(Error::InvalidArgument {
+                    name: "rcond_tol",
+                    reason: format!("must be finite and ≥ 0, got {t}"),
+                });
+            }
+        }
+        if !(self.imag_axis_tol.is_finite() && self.imag_axis_tol >= 0.0) {
+            return Err(Error::InvalidArgument {
+                name: "imag_axis_tol",
+                reason: format!("must be finite and ≥ 0, got {}", self.imag_axis_tol),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Which half of the spectrum the stabilising solution's subspace holds.
+#[derive(Clone, Copy)]
+pub(crate) enum Spectrum {
+    /// Re λ < 0 (Hamiltonian, CARE); the tolerance is relative to ‖H‖_F.
+    LeftHalfPlane,
+    /// |λ| < 1 (symplectic, DARE); the tolerance is absolute on ||λ| − 1|.
+    UnitDisc,
+}
+
+/// (A, G, Q) after symplectic balancing by D and scaling G ← σG, Q ← Q/σ.
+pub(crate) struct Prepared {
+    pub a: Mat<f64>,
+    pub g: Mat<f64>,
+    pub q: Mat<f64>,
+    d: Vec<f64>,
+    sigma: f64,
+}
+
+impl Prepared {
+    pub(crate) fn new(
+        mut a: Mat<f64>,
+        mut g: Mat<f64>,
+        mut q: Mat<f64>,
+        opts: &AreOptions,
+    ) -> Self {
+        let n = a.nrows();
+        let d = if opts.balance {
+            balance_hamiltonian(&mut a, &mut g, &mut q)
+        } else {
+            vec![1.0; n]
+        };
+        let (gn, qn) = (check::fro(g.as_ref()), check::fro(q.as_ref()));
+        let sigma = if opts.scale && gn > 0.0 && qn > 0.0 {
+            (qn / gn).sqrt()
+        } else {
+            1.0
+        };
+        g *= faer::Scale(sigma);
+        q *= faer::Scale(1.0 / sigma);
+        Self { a, g, q, d, sigma }
+    }
+
+    /// The Schur method on the 2n×2n matrix `m` built from the prepared data: ordered
+    /// real Schur form with the n eigenvalues of `spectrum` first, a named error if an
+    /// eigenvalue lies on its boundary or the count is not n, then `X = U₂₁U₁₁⁻¹`
+    /// symmetrised with scaling and balancing undone. Returns (X, rcond, poles).
+    pub(crate) fn solve(
+        &self,
+        m: Sq,
+        name: &'static str,
+        spectrum: Spectrum,
+        opts: &AreOptions,
+    ) -> Result<(Mat<f64>, f64, Vec<c64>)> {
+        let n = self.a.nrows();
+        type Inside = fn(c64) -> bool;
+        type Distance = fn(c64) -> f64;
+        let (inside, distance, threshold): (Inside, Distance, f64) = match spectrum {
+            Spectrum::LeftHalfPlane => (
+                |l| l.re < 0.0,
+                |l| l.re.abs(),
+                opts.imag_axis_tol * check::fro(m.as_ref()),
+            ),
+            Spectrum::UnitDisc => (
+                |l| l.norm() < 1.0,
+                |l| (l.norm() - 1.0).abs(),
+                opts.imag_axis_tol,
+            ),
+        };
+        let (mut t, mut u) = schur_sq(m, name)?;
+        let ev = eigenvalues_of(&t);
+        let nearest = ev
+            .iter()
+            .copied()
+            .min_by(|x, y| distance(*x).total_cmp(&distance(*y)))
+            .expect("n ≥ 1");
+        let ninside = ev.iter().filter(|l| inside(**l)).count();
+        if distance(nearest) <= threshold || ninside != n {
+            let (eigenvalue, distance) = (nearest, distance(nearest));
+            return Err(match spectrum {
+                Spectrum::LeftHalfPlane => Error::ImaginaryAxisEigenvalue {
+                    eigenvalue,
+                    distance,
+                    threshold,
+                },
+                Spectrum::UnitDisc => Error::UnitCircleEigenvalue {
+                    eigenvalue,
+                    distance,
+                    threshold,
+                },
+            });
+        }
+        let select = select_by(&t, inside);
+        let msel = reorder_sq(&mut t, &mut u, &select)?;
+        debug_assert_eq!(msel, n);
+        let poles: Vec<c64> = eigenvalues_of(&t).into_iter().take(n).collect();
+        let (xt, rcond) = graph_solution(&u, n, opts.rcond_tol)?;
+        // Undo scaling and balancing: X = σ·D⁻¹·X_bal·D⁻¹, symmetrised.
+        let (d, sigma) = (&self.d, self.sigma);
+        let x = Mat::from_fn(n, n, |i, j| {
+            sigma * 0.5 * (xt[(i, j)] + xt[(j, i)]) / (d[i] * d[j])
+        });
+        if !x.norm_max().is_finite() {
+            return Err(Error::SolutionOverflow { name: "X" });
+        }
+        Ok((x, rcond, poles))
+    }
+}
+
+/// The LQR data `(Ã, G, Q̃)` with `Ã = A − BR⁻¹Sᵀ`, `G = BR⁻¹Bᵀ`, `Q̃ = Q − SR⁻¹Sᵀ` after
+/// validating A, B, Q, R and S, with the Cholesky factor of R.
+pub(crate) struct LqrData {
+    pub at: Mat<f64>,
+    pub g: Mat<f64>,
+    pub qt: Mat<f64>,
+    pub llt: faer::linalg::solvers::Llt<f64>,
+}
+
+/// Validates the LQR weights and reduces the cross term (see [`LqrData`]).
+pub(crate) fn lqr_data(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    r: MatRef<'_, f64>,
+    s: Option<MatRef<'_, f64>>,
+) -> Result<LqrData> {
+    let n = check::square("A", a)?;
+    let m = b.ncols();
+    check::dims("B", b, n, m)?;
+    check::dims("Q", q, n, n)?;
+    check::dims("R", r, m, m)?;
+    check::finite("A", a)?;
+    check::finite("B", b)?;
+    check::finite("Q", q)?;
+    check::finite("R", r)?;
+    check::symmetric("Q", q)?;
+    check::symmetric("R", r)?;
+    if let Some(s) = s {
+        check::dims("S", s, n, m)?;
+        check::finite("S", s)?;
+    }
+    let llt = r
+        .llt(Side::Lower)
+        .map_err(|_| Error::NotPositiveDefinite { name: "R" })?;
+    // R⁻¹Bᵀ and R⁻¹Sᵀ through the Cholesky factor.
+    let g = check::symmetrise(&(b * llt.solve(b.transpose())));
+    let (at, qt) = match s {
+        Some(s) => {
+            let rinv_st = llt.solve(s.transpose());
+            (a - b * &rinv_st, check::symmetrise(&(q - s * &rinv_st)))
+        }
+        None => (a.to_owned(), check::symmetrise(&q.to_owned())),
+    };
+    Ok(LqrData { at, g, qt, llt })
 }
 
 /// `Xᵀ` with `X = U₂₁·U₁₁⁻¹` from the leading n Schur vectors `[U₁₁; U₂₁]` of a 2n×2n
@@ -253,34 +373,7 @@ pub fn care(
     s: Option<MatRef<'_, f64>>,
     opts: &AreOptions,
 ) -> Result<CareSolution> {
-    let n = check::square("A", a)?;
-    let m = b.ncols();
-    check::dims("B", b, n, m)?;
-    check::dims("Q", q, n, n)?;
-    check::dims("R", r, m, m)?;
-    check::finite("A", a)?;
-    check::finite("B", b)?;
-    check::finite("Q", q)?;
-    check::finite("R", r)?;
-    check::symmetric("Q", q)?;
-    check::symmetric("R", r)?;
-    if let Some(s) = s {
-        check::dims("S", s, n, m)?;
-        check::finite("S", s)?;
-    }
-    let llt = r
-        .llt(Side::Lower)
-        .map_err(|_| Error::NotPositiveDefinite { name: "R" })?;
-    // R⁻¹Bᵀ and R⁻¹Sᵀ through the Cholesky factor.
-    let rinv_bt = llt.solve(b.transpose());
-    let g = check::symmetrise(&(b * &rinv_bt));
-    let (at, qt) = match s {
-        Some(s) => {
-            let rinv_st = llt.solve(s.transpose());
-            (a - b * &rinv_st, check::symmetrise(&(q - s * &rinv_st)))
-        }
-        None => (a.to_owned(), check::symmetrise(&q.to_owned())),
-    };
+    let LqrData { at, g, qt, llt } = lqr_data(a, b, q, r, s)?;
     let sol = are(at.as_ref(), g.as_ref(), qt.as_ref(), opts)?;
     let mut btx_st = b.transpose() * &sol.x;
     if let Some(s) = s {

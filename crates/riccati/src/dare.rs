@@ -11,14 +11,11 @@
 //! As in SB02MD this needs Ã invertible; a singular Ã is reported as [`Error::Singular`] (the
 //! generalised-eigenvalue formulation of SB02OD, which needs a reorderable QZ, is not here).
 
-use crate::balance::balance_hamiltonian;
-use crate::care::{graph_solution, AreOptions};
+use crate::care::{lqr_data, AreOptions, LqrData, Prepared, Spectrum};
 use crate::kernels::Sq;
-use crate::reorder::{reorder_sq, select_by};
-use crate::schur::{eigenvalues_of, schur_sq};
 use crate::{check, Error, Result};
 use faer::linalg::solvers::Solve;
-use faer::{c64, Mat, MatRef, Side};
+use faer::{c64, Mat, MatRef};
 
 /// The solution of [`dare`].
 #[derive(Clone, Debug)]
@@ -64,30 +61,9 @@ pub fn dare(
     s: Option<MatRef<'_, f64>>,
     opts: &AreOptions,
 ) -> Result<DareSolution> {
-    let n = check::square("A", a)?;
-    let m = b.ncols();
-    check::dims("B", b, n, m)?;
-    check::dims("Q", q, n, n)?;
-    check::dims("R", r, m, m)?;
-    check::finite("A", a)?;
-    check::finite("B", b)?;
-    check::finite("Q", q)?;
-    check::finite("R", r)?;
-    check::symmetric("Q", q)?;
-    check::symmetric("R", r)?;
-    if let Some(s) = s {
-        check::dims("S", s, n, m)?;
-        check::finite("S", s)?;
-    }
-    if !(opts.imag_axis_tol.is_finite() && opts.imag_axis_tol >= 0.0) {
-        return Err(Error::InvalidArgument {
-            name: "imag_axis_tol",
-            reason: format!("must be finite and ≥ 0, got {}", opts.imag_axis_tol),
-        });
-    }
-    let llt = r
-        .llt(Side::Lower)
-        .map_err(|_| Error::NotPositiveDefinite { name: "R" })?;
+    let LqrData { at, g, qt, .. } = lqr_data(a, b, q, r, s)?;
+    opts.validate()?;
+    let (n, m) = (a.nrows(), b.ncols());
     if n == 0 {
         return Ok(DareSolution {
             x: Mat::zeros(0, 0),
@@ -97,32 +73,10 @@ pub fn dare(
             poles: Vec::new(),
         });
     }
-    let g = check::symmetrise(&(b * llt.solve(b.transpose())));
-    let (mut at, mut qt) = match s {
-        Some(s) => {
-            let rinv_st = llt.solve(s.transpose());
-            (a - b * &rinv_st, check::symmetrise(&(q - s * &rinv_st)))
-        }
-        None => (a.to_owned(), check::symmetrise(&q.to_owned())),
-    };
-    let mut gb = g.clone();
-    let d = if opts.balance {
-        balance_hamiltonian(&mut at, &mut gb, &mut qt)
-    } else {
-        vec![1.0; n]
-    };
-    let (gn, qn) = (check::fro(gb.as_ref()), check::fro(qt.as_ref()));
-    let sigma = if opts.scale && gn > 0.0 && qn > 0.0 {
-        (qn / gn).sqrt()
-    } else {
-        1.0
-    };
-    gb *= faer::Scale(sigma);
-    qt *= faer::Scale(1.0 / sigma);
-
-    // Ã⁻ᵀ and Ã⁻ᵀ·Q̃ through one LU of Ãᵀ.
-    let lu = at.transpose().to_owned().partial_piv_lu();
-    let rcond_a = check::rcond_estimate(&lu, at.transpose());
+    let p = Prepared::new(at, g, qt, opts);
+    // Ã⁻ᵀ and Ã⁻ᵀ·Q̃ through one LU of Ãᵀ (balancing and scaling do not change rcond much).
+    let lu = p.a.transpose().to_owned().partial_piv_lu();
+    let rcond_a = check::rcond_estimate(&lu, p.a.transpose());
     if rcond_a <= n as f64 * f64::EPSILON {
         return Err(Error::Singular {
             name: "A − B·R⁻¹·Sᵀ",
@@ -132,46 +86,19 @@ pub fn dare(
         });
     }
     let ait = lu.solve(Mat::<f64>::identity(n, n));
-    let aitq = &ait * &qt;
-    let g_aitq = &gb * &aitq;
-    let g_ait = &gb * &ait;
+    let aitq = &ait * &p.q;
+    let g_aitq = &p.g * &aitq;
+    let g_ait = &p.g * &ait;
     let mut sm = Sq::zeros(2 * n);
     for j in 0..n {
         for i in 0..n {
-            sm.set(i, j, at[(i, j)] + g_aitq[(i, j)]);
+            sm.set(i, j, p.a[(i, j)] + g_aitq[(i, j)]);
             sm.set(i, j + n, -g_ait[(i, j)]);
             sm.set(i + n, j, -aitq[(i, j)]);
             sm.set(i + n, j + n, ait[(i, j)]);
         }
     }
-    let (mut t, mut u) = schur_sq(sm, "the symplectic matrix")?;
-    let ev = eigenvalues_of(&t);
-    let nearest = ev
-        .iter()
-        .copied()
-        .min_by(|x, y| (x.norm() - 1.0).abs().total_cmp(&(y.norm() - 1.0).abs()))
-        .expect("n ≥ 1");
-    let distance = (nearest.norm() - 1.0).abs();
-    let threshold = opts.imag_axis_tol;
-    let ninside = ev.iter().filter(|l| l.norm() < 1.0).count();
-    if distance <= threshold || ninside != n {
-        return Err(Error::UnitCircleEigenvalue {
-            eigenvalue: nearest,
-            distance,
-            threshold,
-        });
-    }
-    let select = select_by(&t, |l| l.norm() < 1.0);
-    let msel = reorder_sq(&mut t, &mut u, &select)?;
-    debug_assert_eq!(msel, n);
-    let poles: Vec<c64> = eigenvalues_of(&t).into_iter().take(n).collect();
-    let (xt, rcond) = graph_solution(&u, n, opts.rcond_tol)?;
-    let x = Mat::from_fn(n, n, |i, j| {
-        sigma * 0.5 * (xt[(i, j)] + xt[(j, i)]) / (d[i] * d[j])
-    });
-    if !x.norm_max().is_finite() {
-        return Err(Error::SolutionOverflow { name: "X" });
-    }
+    let (x, rcond, poles) = p.solve(sm, "the symplectic matrix", Spectrum::UnitDisc, opts)?;
     // Gain and residual in the original data.
     let xb = &x * b;
     let rbxb = r + b.transpose() * &xb;
