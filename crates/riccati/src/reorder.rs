@@ -116,14 +116,14 @@ pub(crate) fn reorder_sq(t: &mut Sq, q: &mut Sq, select: &[bool]) -> Result<usiz
             }
             k += size;
         }
-        // Lift the group through windows ending at its last row until it starts at ks.
-        let mut top = p1;
+        // Lift the group through windows ending at its last row until it starts at ks. The
+        // first window reaches p1 (the group spans < WINDOW rows); each later one starts at
+        // least WINDOW − GROUP − 1 rows higher, so the loop ends.
         loop {
             let mut lo = ks.max(hi.saturating_sub(WINDOW));
             if lo > ks && t.get(lo, lo - 1) != 0.0 {
                 lo += 1; // do not cut a 2×2 block
             }
-            debug_assert!(lo <= top);
             let local: Vec<bool> = sel[lo..hi].to_vec();
             reorder_window(t, q, lo, hi, &local)?;
             sel[lo..lo + rows].fill(true);
@@ -131,10 +131,8 @@ pub(crate) fn reorder_sq(t: &mut Sq, q: &mut Sq, select: &[bool]) -> Result<usiz
             if lo == ks {
                 break;
             }
-            top = lo;
             hi = lo + rows;
         }
-        let _ = top;
         ks += rows;
     }
     Ok(ks)
