@@ -499,3 +499,53 @@ pub(crate) fn standardise(t: &mut Sq, q: &mut Sq, j: usize) {
     t.rot_cols(j, j + 1, 0..j, s.cs, s.sn);
     q.rot_cols(j, j + 1, 0..n, s.cs, s.sn);
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two standardised 2×2 blocks; `leak` puts a nonzero entry below them, which no real
+    /// Schur form has, so no orthogonal swap can reproduce the matrix.
+    fn two_blocks(leak: f64) -> Sq {
+        let mut t = Sq::zeros(4);
+        let vals = [
+            [1.0, 2.0, 0.3, 0.4],
+            [-0.5, 1.0, 0.5, 0.6],
+            [leak, 0.0, 3.0, 1.0],
+            [0.0, 0.0, -4.0, 3.0],
+        ];
+        for (i, row) in vals.iter().enumerate() {
+            for (j, v) in row.iter().enumerate() {
+                t.set(i, j, *v);
+            }
+        }
+        t
+    }
+
+    #[test]
+    fn a_swap_that_cannot_be_stable_is_an_error() {
+        let mut t = two_blocks(0.25);
+        let mut q = Sq::identity(4);
+        let before = t.d.clone();
+        let e = swap(&mut t, &mut q, 0, 2, 2).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                Error::SwapRejected {
+                    row: 0,
+                    n1: 2,
+                    n2: 2,
+                    ..
+                }
+            ),
+            "{e}"
+        );
+        // Nothing was changed by the rejected swap.
+        assert_eq!(t.d, before);
+        assert_eq!(q.d, Sq::identity(4).d);
+        // The same blocks without the leak swap fine.
+        let mut t = two_blocks(0.0);
+        swap(&mut t, &mut q, 0, 2, 2).unwrap();
+        assert!((t.get(0, 0) - 3.0).abs() < 1e-14 && (t.get(2, 2) - 1.0).abs() < 1e-14);
+    }
+}
