@@ -35,7 +35,7 @@ pub use care::{are, are_residual, care, AreOptions, AreSolution, CareSolution};
 pub use dare::{dare, DareSolution};
 pub use error::{Error, Result};
 pub use reorder::ordschur;
-pub use schur::{schur, Schur};
+pub use schur::{eigenvalues, hessenberg, schur, Hessenberg, Schur};
 pub use sylvester::{lyap, sylvester};
 
 /// Complex scalar used for eigenvalues (re-exported from faer).

@@ -60,6 +60,52 @@ impl Schur {
     }
 }
 
+/// The eigenvalues of a square matrix, from its real Schur form computed without the Schur
+/// vectors (about 40 % less work than [`schur`]). Complex pairs are adjacent, positive
+/// imaginary part first.
+///
+/// # Errors
+/// [`Error::NotSquare`], [`Error::NonFinite`], [`Error::SchurNoConvergence`].
+pub fn eigenvalues(a: MatRef<'_, f64>) -> Result<Vec<c64>> {
+    check::square("A", a)?;
+    check::finite("A", a)?;
+    let mut h = Sq::from_mat(a);
+    hessenberg_in_place(&mut h, false);
+    let mut none = Sq::zeros(0);
+    crate::qr::hqr(&mut h, &mut none).map_err(|(index, iterations)| Error::SchurNoConvergence {
+        name: "A",
+        index,
+        iterations,
+    })?;
+    Ok(eigenvalues_of(&h))
+}
+
+/// A Hessenberg decomposition `A = Q·H·Qᵀ`, H upper Hessenberg, Q orthogonal.
+#[derive(Clone, Debug)]
+pub struct Hessenberg {
+    /// The upper Hessenberg factor (exact zeros below the subdiagonal).
+    pub h: Mat<f64>,
+    /// The orthogonal factor.
+    pub q: Mat<f64>,
+}
+
+/// Reduces a square matrix to upper Hessenberg form `A = Q·H·Qᵀ` by Householder
+/// reflections (faer's blocked reduction). Frequency responses use it to solve
+/// `(jωI − H)·X = QᵀB` in O(n²) per frequency.
+///
+/// # Errors
+/// [`Error::NotSquare`], [`Error::NonFinite`].
+pub fn hessenberg(a: MatRef<'_, f64>) -> Result<Hessenberg> {
+    check::square("A", a)?;
+    check::finite("A", a)?;
+    let mut h = Sq::from_mat(a);
+    let q = hessenberg_sq(&mut h);
+    Ok(Hessenberg {
+        h: h.to_mat(),
+        q: q.to_mat(),
+    })
+}
+
 /// Blocks of a quasi-triangular matrix: `(start, size)`.
 pub(crate) fn blocks_of(t: &Sq) -> Vec<(usize, usize)> {
     let n = t.n;
@@ -110,7 +156,7 @@ pub(crate) fn eigenvalues_of(t: &Sq) -> Vec<c64> {
 /// Schur decomposition on a column-major buffer: returns (T, Q).
 pub(crate) fn schur_sq(mut h: Sq, name: &'static str) -> Result<(Sq, Sq)> {
     let n = h.n;
-    let mut z = hessenberg(&mut h);
+    let mut z = hessenberg_sq(&mut h);
     crate::qr::hqr(&mut h, &mut z).map_err(|(index, iterations)| Error::SchurNoConvergence {
         name,
         index,
@@ -122,10 +168,15 @@ pub(crate) fn schur_sq(mut h: Sq, name: &'static str) -> Result<(Sq, Sq)> {
 
 /// Reduces `h` to upper Hessenberg form in place and returns the orthogonal Q with
 /// A = Q·H·Qᵀ (faer's blocked Householder reduction; Q accumulated from the block reflectors).
-fn hessenberg(h: &mut Sq) -> Sq {
+fn hessenberg_sq(h: &mut Sq) -> Sq {
+    hessenberg_in_place(h, true).expect("Q requested")
+}
+
+/// Hessenberg reduction of `h` in place; returns Q when `want_q`.
+fn hessenberg_in_place(h: &mut Sq, want_q: bool) -> Option<Sq> {
     let n = h.n;
     if n <= 2 {
-        return Sq::identity(n);
+        return want_q.then(|| Sq::identity(n));
     }
     let bs = faer::linalg::qr::no_pivoting::factor::recommended_block_size::<f64>(n - 1, n - 1);
     let mut householder = Mat::<f64>::zeros(bs, n - 1);
@@ -149,15 +200,18 @@ fn hessenberg(h: &mut Sq) -> Sq {
         stack,
         Default::default(),
     );
-    let mut q = Sq::identity(n);
-    faer::linalg::householder::apply_block_householder_sequence_on_the_right_in_place_with_conj(
-        h.as_ref().submatrix(1, 0, n - 1, n - 1),
-        householder.as_ref(),
-        faer::Conj::No,
-        q.as_mut().submatrix_mut(1, 1, n - 1, n - 1),
-        Par::Seq,
-        stack,
-    );
+    let q = want_q.then(|| {
+        let mut q = Sq::identity(n);
+        faer::linalg::householder::apply_block_householder_sequence_on_the_right_in_place_with_conj(
+            h.as_ref().submatrix(1, 0, n - 1, n - 1),
+            householder.as_ref(),
+            faer::Conj::No,
+            q.as_mut().submatrix_mut(1, 1, n - 1, n - 1),
+            Par::Seq,
+            stack,
+        );
+        q
+    });
     // The reflectors were stored below the subdiagonal; H is what remains.
     for j in 0..n {
         for i in j + 2..n {

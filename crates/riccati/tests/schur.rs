@@ -297,3 +297,13 @@ fn reorder_selecting_half_a_pair_moves_the_pair() {
     assert!((ev[0].re - 1.0).abs() < 1e-13 && (ev[0].im.abs() - 2.0).abs() < 1e-13);
     assert!(reconstruction(&a, &s) <= 1e-14);
 }
+
+#[test]
+fn eigenvalues_only_match_the_schur_form() {
+    for &n in &[1usize, 2, 7, 40, 90, 160] {
+        let a = Rng::new(77 + n as u64).mat(n, n);
+        let with_vectors = schur(a.as_ref()).unwrap().eigenvalues();
+        let only = riccati::eigenvalues(a.as_ref()).unwrap();
+        assert_same_spectrum(only, with_vectors, fro(&a), 1e-11);
+    }
+}

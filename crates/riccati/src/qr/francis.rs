@@ -115,7 +115,9 @@ pub(crate) fn lahqr(h: &mut Sq, z: &mut Sq, ilo: usize, ihi: usize) -> QrResult 
                 h.rot_rows(i - 1, i, i + 1..n, s.cs, s.sn);
             }
             h.rot_cols(i - 1, i, 0..i - 1, s.cs, s.sn);
-            z.rot_cols(i - 1, i, 0..z.n, s.cs, s.sn);
+            if z.n > 0 {
+                z.rot_cols(i - 1, i, 0..z.n, s.cs, s.sn);
+            }
         }
         kdefl = 0;
         if l <= ilo + 1 {
@@ -265,7 +267,9 @@ fn sweep_impl<const AVX: bool>(
             apply_rows3(&mut h.d, ld, k, k..n, v2, v3, t1, t2, t3);
             let top = (k + 3).min(i);
             apply_cols3::<AVX>(&mut h.d, ld, k, 0..top + 1, v2, v3, t1, t2, t3);
-            apply_cols3::<AVX>(&mut z.d, zld, k, 0..nz, v2, v3, t1, t2, t3);
+            if nz > 0 {
+                apply_cols3::<AVX>(&mut z.d, zld, k, 0..nz, v2, v3, t1, t2, t3);
+            }
         } else {
             for j in k..n {
                 let sum = h.d[k + j * ld] + v2 * h.d[(k + 1) + j * ld];
@@ -273,7 +277,9 @@ fn sweep_impl<const AVX: bool>(
                 h.d[(k + 1) + j * ld] -= sum * t2;
             }
             apply_cols2::<AVX>(&mut h.d, ld, k, 0..i + 1, v2, t1, t2);
-            apply_cols2::<AVX>(&mut z.d, zld, k, 0..nz, v2, t1, t2);
+            if nz > 0 {
+                apply_cols2::<AVX>(&mut z.d, zld, k, 0..nz, v2, t1, t2);
+            }
         }
     }
 }

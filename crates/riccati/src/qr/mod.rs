@@ -11,7 +11,7 @@
 //!   other eigenvalues serve as shifts for a series of double-shift sweeps.
 //!
 //! Every loop is bounded; failure returns `(row, iterations)` of the block that did not
-//! converge.
+//! converge. A 0×0 `z` means "eigenvalues only": the Schur vectors are not accumulated.
 
 mod francis;
 
@@ -398,6 +398,9 @@ fn apply_window(h: &mut Sq, z: &mut Sq, v: &Sq, kwtop: usize, kbot: usize, n: us
                 Par::Seq,
             );
         }
+    }
+    if z.n == 0 {
+        return; // eigenvalues only: no Schur vectors to update
     }
     let zcols = z.as_ref().submatrix(0, kwtop, n, jw).to_owned();
     let mut zm = z.as_mut();
