@@ -1,0 +1,178 @@
+//! Poles, zeros, stability, DC gain, and conversion of a SISO state-space model to
+//! zero-pole-gain and transfer-function form through its poles, zeros and gain.
+
+use crate::{Error, Result, StateSpace, TransferFunction, Zpk};
+use faer::linalg::solvers::Solve;
+use faer::{c64, Mat};
+
+/// The poles: eigenvalues of A (real Schur form).
+///
+/// # Errors
+/// [`Error::Matrix`] if the QR iteration fails.
+pub fn poles(sys: &StateSpace) -> Result<Vec<c64>> {
+    if sys.nstates() == 0 {
+        return Ok(Vec::new());
+    }
+    Ok(riccati::schur(sys.a().as_ref())?.eigenvalues())
+}
+
+/// Whether every pole has a negative real part.
+///
+/// # Errors
+/// As [`poles`].
+pub fn is_stable(sys: &StateSpace) -> Result<bool> {
+    Ok(poles(sys)?.iter().all(|p| p.re < 0.0))
+}
+
+/// The first pole with Re ≥ 0, if any.
+pub(crate) fn unstable_pole(sys: &StateSpace) -> Result<Option<c64>> {
+    Ok(poles(sys)?
+        .into_iter()
+        .filter(|p| p.re >= 0.0)
+        .max_by(|a, b| a.re.total_cmp(&b.re)))
+}
+
+/// Relative threshold below which a Markov parameter counts as zero.
+const MARKOV_TOL: f64 = 1e-10;
+
+/// The invariant zeros.
+///
+/// - SISO: with D ≠ 0 the eigenvalues of `A − b·c/d`; with D = 0 and relative degree r
+///   (first Markov parameter `c·A^{r−1}·b` above 1e-10·‖c‖‖A‖^{r−1}‖b‖), the eigenvalues of
+///   the zero dynamics `A − b·(cA^{r−1}b)⁻¹·cA^r` on the kernel of `[c; cA; …; cA^{r−1}]`.
+/// - Square MIMO with invertible D: the eigenvalues of `A − B·D⁻¹·C`.
+///
+/// Decoupling (uncontrollable or unobservable) modes are invariant zeros too, as in
+/// MATLAB's `tzero` on a non-minimal realisation.
+///
+/// # Errors
+/// [`Error::Unsupported`] for non-square systems and square MIMO systems with singular D
+/// (the general case needs a staircase reduction of the Rosenbrock pencil, not here yet).
+pub fn zeros(sys: &StateSpace) -> Result<Vec<c64>> {
+    Ok(zeros_and_gain(sys)?.0)
+}
+
+/// Zeros and high-frequency gain (D, or the first nonzero Markov parameter) of a SISO model.
+fn zeros_and_gain(sys: &StateSpace) -> Result<(Vec<c64>, f64)> {
+    let (n, m, p) = (sys.nstates(), sys.ninputs(), sys.noutputs());
+    let (a, b, c, d) = (sys.a(), sys.b(), sys.c(), sys.d());
+    let dscale = d.norm_max();
+    let eig = |x: &Mat<f64>| -> Result<Vec<c64>> {
+        if x.nrows() == 0 {
+            Ok(Vec::new())
+        } else {
+            Ok(riccati::schur(x.as_ref())?.eigenvalues())
+        }
+    };
+    if m == p && m > 0 {
+        let scale = a.norm_max().max(b.norm_max()).max(c.norm_max()).max(dscale);
+        let lu = d.partial_piv_lu();
+        let dinv = lu.solve(Mat::<f64>::identity(m, m));
+        let invertible = dinv.norm_max().is_finite()
+            && dscale > 0.0
+            && dinv.norm_max() * dscale < 1e12
+            && scale.is_finite();
+        if invertible {
+            let az = a - b * &dinv * c;
+            let gain = if m == 1 { d[(0, 0)] } else { f64::NAN };
+            return Ok((eig(&az)?, gain));
+        }
+    }
+    if m != 1 || p != 1 {
+        return Err(Error::Unsupported {
+            what: "zeros",
+            case: format!("a {p}×{m} system whose D is not square and invertible"),
+        });
+    }
+    // SISO with d = 0: relative degree from the Markov parameters.
+    let anorm = a.norm_l2();
+    let (bn, cn) = (b.norm_l2(), c.norm_l2());
+    let mut rows: Vec<Mat<f64>> = Vec::new(); // c·A^{k−1}
+    let mut c_ak = c.clone();
+    for k in 1..=n {
+        let mk = (&c_ak * b)[(0, 0)];
+        if mk.abs() > MARKOV_TOL * cn * anorm.powi(k as i32 - 1) * bn {
+            rows.push(c_ak.clone());
+            let car = &c_ak * a; // c·A^r
+            let az = a - b * &car * faer::Scale(1.0 / mk);
+            // Orthonormal basis of ker [c; cA; …; cA^{r−1}] from the SVD.
+            let r = rows.len();
+            let o = Mat::from_fn(r, n, |i, j| rows[i][(0, j)]);
+            let svd = o.svd().map_err(|_| Error::NoConvergence {
+                what: "SVD of the observability rows",
+                iterations: 0,
+            })?;
+            let v = svd.V();
+            let nb = Mat::from_fn(n, n - r, |i, j| v[(i, r + j)]);
+            let restricted = nb.transpose() * &az * &nb;
+            return Ok((eig(&restricted)?, mk));
+        }
+        rows.push(c_ak.clone());
+        c_ak = &c_ak * a;
+    }
+    // Every Markov parameter vanishes: G ≡ 0, no zeros.
+    Ok((Vec::new(), 0.0))
+}
+
+impl StateSpace {
+    /// Zero-pole-gain form of a SISO model: poles = eig(A), zeros as in [`zeros`], gain the
+    /// high-frequency gain (not a Leverrier expansion).
+    ///
+    /// # Errors
+    /// [`Error::Dimension`] for MIMO models; as [`zeros`].
+    pub fn to_zpk(&self) -> Result<Zpk> {
+        if self.ninputs() != 1 || self.noutputs() != 1 {
+            return Err(Error::Dimension {
+                what: "to_zpk",
+                reason: format!(
+                    "needs a SISO model, got {}×{}",
+                    self.noutputs(),
+                    self.ninputs()
+                ),
+            });
+        }
+        let (z, k) = zeros_and_gain(self)?;
+        let p = poles(self)?;
+        if k == 0.0 {
+            return Ok(Zpk {
+                zeros: Vec::new(),
+                poles: p,
+                gain: 0.0,
+            });
+        }
+        crate::zpk(&z, &p, k)
+    }
+
+    /// Transfer-function form of a SISO model, through [`StateSpace::to_zpk`].
+    ///
+    /// # Errors
+    /// As [`StateSpace::to_zpk`].
+    pub fn to_tf(&self) -> Result<TransferFunction> {
+        self.to_zpk()?.to_tf()
+    }
+}
+
+/// The DC gain `G(0) = D − C·A⁻¹·B`.
+///
+/// # Errors
+/// [`Error::Infinite`] when A is singular (a pole at s = 0, e.g. an integrator).
+pub fn dcgain(sys: &StateSpace) -> Result<Mat<f64>> {
+    let n = sys.nstates();
+    if n == 0 {
+        return Ok(sys.d().clone());
+    }
+    let lu = sys.a().partial_piv_lu();
+    let x = lu.solve(sys.b());
+    let anorm = sys.a().norm_max();
+    if !x.norm_max().is_finite()
+        || poles(sys)?
+            .iter()
+            .any(|p| p.norm() <= 1e3 * f64::EPSILON * anorm)
+    {
+        return Err(Error::Infinite {
+            what: "the DC gain",
+            reason: "A is singular (a pole at s = 0)".into(),
+        });
+    }
+    Ok(sys.d() - sys.c() * &x)
+}

@@ -1,0 +1,256 @@
+//! Frequency response `G(jω) = C(jωI − A)⁻¹B + D` at many frequencies, singular values
+//! (`sigma`), Bode data, and frequency grids.
+//!
+//! Method: one Hessenberg reduction `A = QHQᵀ` (O(n³), once), then at each frequency the
+//! Hessenberg system `(jωI − H)·X = QᵀB` by Gaussian elimination with partial pivoting
+//! between adjacent rows (O(n²·m)), and `G = (CQ)·X + D` (Laub, "Efficient multivariable
+//! frequency response computations", IEEE TAC 26, 1981).
+
+use crate::{Error, Result, StateSpace};
+use faer::{c64, Mat};
+
+/// A model prepared for repeated frequency-response evaluation.
+#[derive(Clone, Debug)]
+pub struct FreqEvaluator {
+    h: Mat<f64>,
+    qb: Mat<f64>,
+    cq: Mat<f64>,
+    d: Mat<f64>,
+}
+
+impl FreqEvaluator {
+    /// Reduces A to Hessenberg form once.
+    ///
+    /// # Errors
+    /// [`Error::Matrix`] if the reduction fails (it does not for finite input).
+    pub fn new(sys: &StateSpace) -> Result<Self> {
+        let hq = riccati::hessenberg(sys.a().as_ref())?;
+        Ok(Self {
+            qb: hq.q.transpose() * sys.b(),
+            cq: sys.c() * &hq.q,
+            h: hq.h,
+            d: sys.d().clone(),
+        })
+    }
+
+    /// `G(jω)` (p×m).
+    ///
+    /// # Errors
+    /// [`Error::PoleAtFrequency`] if jω is (numerically) a pole; [`Error::InvalidArgument`]
+    /// for a non-finite ω.
+    pub fn eval(&self, omega: f64) -> Result<Mat<c64>> {
+        self.eval_at(c64::new(0.0, omega), omega)
+    }
+
+    /// `G(s)` at any complex s that is not a pole.
+    ///
+    /// # Errors
+    /// As [`FreqEvaluator::eval`].
+    pub fn eval_at(&self, s: c64, omega: f64) -> Result<Mat<c64>> {
+        if !(s.re.is_finite() && s.im.is_finite()) {
+            return Err(Error::InvalidArgument {
+                name: "omega",
+                reason: format!("must be finite, got {s}"),
+            });
+        }
+        let n = self.h.nrows();
+        let (m, p) = (self.qb.ncols(), self.cq.nrows());
+        // M = sI − H (upper Hessenberg), column-major, and the right-hand sides X = QᵀB.
+        let mut mm = vec![c64::new(0.0, 0.0); n * n];
+        for j in 0..n {
+            for i in 0..(j + 2).min(n) {
+                mm[i + j * n] = c64::new(-self.h[(i, j)], 0.0);
+            }
+            mm[j + j * n] += s;
+        }
+        let mut x = vec![c64::new(0.0, 0.0); n * m];
+        for j in 0..m {
+            for i in 0..n {
+                x[i + j * n] = c64::new(self.qb[(i, j)], 0.0);
+            }
+        }
+        let scale = mm
+            .iter()
+            .fold(0.0f64, |a, v| a.max(v.norm()))
+            .max(f64::MIN_POSITIVE);
+        for k in 0..n.saturating_sub(1) {
+            if mm[(k + 1) + k * n].norm() > mm[k + k * n].norm() {
+                for j in k..n {
+                    mm.swap(k + j * n, (k + 1) + j * n);
+                }
+                for j in 0..m {
+                    x.swap(k + j * n, (k + 1) + j * n);
+                }
+            }
+            let piv = mm[k + k * n];
+            if piv.norm() <= f64::EPSILON * scale {
+                return Err(Error::PoleAtFrequency { omega });
+            }
+            let l = mm[(k + 1) + k * n] / piv;
+            if l != c64::new(0.0, 0.0) {
+                for j in k + 1..n {
+                    let v = mm[k + j * n];
+                    mm[(k + 1) + j * n] -= l * v;
+                }
+                for j in 0..m {
+                    let v = x[k + j * n];
+                    x[(k + 1) + j * n] -= l * v;
+                }
+            }
+        }
+        if n > 0 && mm[(n - 1) + (n - 1) * n].norm() <= f64::EPSILON * scale {
+            return Err(Error::PoleAtFrequency { omega });
+        }
+        for j in 0..m {
+            for i in (0..n).rev() {
+                let mut v = x[i + j * n];
+                for k in i + 1..n {
+                    v -= mm[i + k * n] * x[k + j * n];
+                }
+                x[i + j * n] = v / mm[i + i * n];
+            }
+        }
+        Ok(Mat::from_fn(p, m, |i, j| {
+            let mut v = c64::new(self.d[(i, j)], 0.0);
+            for k in 0..n {
+                v += self.cq[(i, k)] * x[k + j * n];
+            }
+            v
+        }))
+    }
+}
+
+/// `G(jω)` at each frequency of `omega` (rad/s), MATLAB `freqresp`.
+///
+/// # Errors
+/// [`Error::PoleAtFrequency`] naming the frequency; [`Error::InvalidArgument`] for a
+/// non-finite frequency.
+pub fn freqresp(sys: &StateSpace, omega: &[f64]) -> Result<Vec<Mat<c64>>> {
+    let ev = FreqEvaluator::new(sys)?;
+    omega.iter().map(|&w| ev.eval(w)).collect()
+}
+
+/// Singular values of `G(jω)`, largest first, at each frequency (MATLAB `sigma`).
+///
+/// # Errors
+/// As [`freqresp`].
+pub fn sigma(sys: &StateSpace, omega: &[f64]) -> Result<Vec<Vec<f64>>> {
+    let ev = FreqEvaluator::new(sys)?;
+    omega
+        .iter()
+        .map(|&w| {
+            let g = ev.eval(w)?;
+            singular_values(&g)
+        })
+        .collect()
+}
+
+/// Singular values of a complex matrix, largest first.
+pub(crate) fn singular_values(g: &Mat<c64>) -> Result<Vec<f64>> {
+    if g.nrows() == 1 && g.ncols() == 1 {
+        return Ok(vec![g[(0, 0)].norm()]);
+    }
+    if g.nrows() == 0 || g.ncols() == 0 {
+        return Ok(Vec::new());
+    }
+    let mut sv = g.singular_values().map_err(|_| Error::NoConvergence {
+        what: "complex SVD of G(jω)",
+        iterations: 0,
+    })?;
+    sv.sort_by(|a, b| b.total_cmp(a));
+    Ok(sv)
+}
+
+/// Bode data of one channel: magnitude, magnitude in dB and phase in degrees, unwrapped
+/// along the frequency grid (no jumps over 180°), starting in (−180°, 180°].
+#[derive(Clone, Debug)]
+pub struct Bode {
+    /// Frequencies (rad/s).
+    pub omega: Vec<f64>,
+    /// |G(jω)|.
+    pub mag: Vec<f64>,
+    /// 20·log10 |G(jω)|.
+    pub mag_db: Vec<f64>,
+    /// arg G(jω) in degrees, unwrapped.
+    pub phase_deg: Vec<f64>,
+}
+
+/// Bode magnitude and phase of the channel from input `input` to output `output`
+/// (MATLAB `bode`).
+///
+/// # Errors
+/// [`Error::Dimension`] for a channel out of range; as [`freqresp`].
+pub fn bode(sys: &StateSpace, output: usize, input: usize, omega: &[f64]) -> Result<Bode> {
+    if output >= sys.noutputs() || input >= sys.ninputs() {
+        return Err(Error::Dimension {
+            what: "bode channel",
+            reason: format!(
+                "({output}, {input}) outside a {}×{} system",
+                sys.noutputs(),
+                sys.ninputs()
+            ),
+        });
+    }
+    let ev = FreqEvaluator::new(sys)?;
+    let mut mag = Vec::with_capacity(omega.len());
+    let mut phase = Vec::with_capacity(omega.len());
+    let mut prev: Option<f64> = None;
+    for &w in omega {
+        let g = ev.eval(w)?[(output, input)];
+        mag.push(g.norm());
+        let mut ph = g.im.atan2(g.re).to_degrees();
+        if let Some(p) = prev {
+            ph += 360.0 * ((p - ph) / 360.0).round();
+        }
+        prev = Some(ph);
+        phase.push(ph);
+    }
+    let mag_db = mag.iter().map(|m| 20.0 * m.log10()).collect();
+    Ok(Bode {
+        omega: omega.to_vec(),
+        mag,
+        mag_db,
+        phase_deg: phase,
+    })
+}
+
+/// `count` logarithmically spaced frequencies from 10^lo to 10^hi (MATLAB `logspace`).
+pub fn logspace(lo: f64, hi: f64, count: usize) -> Vec<f64> {
+    match count {
+        0 => Vec::new(),
+        1 => vec![10f64.powf(hi)],
+        _ => (0..count)
+            .map(|k| 10f64.powf(lo + (hi - lo) * k as f64 / (count - 1) as f64))
+            .collect(),
+    }
+}
+
+/// A frequency grid covering the system's dynamics: two decades below the slowest and
+/// above the fastest nonzero pole or zero magnitude (0.01 to 100 rad/s without any), whole
+/// decades, `per_decade` points per decade.
+///
+/// # Errors
+/// [`Error::Matrix`] if the poles cannot be computed.
+pub fn freq_grid(sys: &StateSpace, per_decade: usize) -> Result<Vec<f64>> {
+    let mut mags: Vec<f64> = crate::poles(sys)?
+        .iter()
+        .map(|p| p.norm())
+        .filter(|&m| m > 0.0 && m.is_finite())
+        .collect();
+    if let Ok(z) = crate::zeros(sys) {
+        mags.extend(
+            z.iter()
+                .map(|p| p.norm())
+                .filter(|&m| m > 0.0 && m.is_finite()),
+        );
+    }
+    let (lo, hi) = if mags.is_empty() {
+        (-2.0, 2.0)
+    } else {
+        let min = mags.iter().copied().fold(f64::INFINITY, f64::min);
+        let max = mags.iter().copied().fold(0.0, f64::max);
+        ((min.log10() - 2.0).floor(), (max.log10() + 2.0).ceil())
+    };
+    let decades = (hi - lo).max(1.0) as usize;
+    Ok(logspace(lo, hi, decades * per_decade.max(1) + 1))
+}

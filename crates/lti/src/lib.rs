@@ -1,0 +1,40 @@
+//! Linear time-invariant models and their analysis, in pure Rust on faer and `riccati`.
+//!
+//! - Models: [`StateSpace`] ([`ss`]), [`TransferFunction`] ([`tf`]), [`Zpk`] ([`zpk`]), with
+//!   conversions (`tf → ss` by controller canonical form, `ss → zpk/tf` through poles, zeros
+//!   and gain).
+//! - Interconnection: [`series`], [`parallel`], [`feedback`], [`append`], [`vstack`],
+//!   [`hstack`], [`lft`],
+//!   [`lft_upper`], negation, scaling and inversion.
+//! - Analysis: [`poles`], [`zeros`], [`is_stable`], [`dcgain`], [`freqresp`], [`sigma`],
+//!   [`bode`], [`margin`], [`hinf_norm`], [`h2_norm`].
+//!
+//! Continuous time throughout. Every constructor validates sizes and finiteness; every
+//! fallible function returns a [`Result`] whose [`Error`] names what failed.
+
+#![warn(missing_docs)]
+#![allow(clippy::needless_range_loop)]
+
+mod analysis;
+mod convert;
+mod error;
+mod freq;
+mod interconnect;
+mod margins;
+mod norms;
+pub mod poly;
+mod ss;
+mod tf;
+mod zpk;
+
+pub use analysis::{dcgain, is_stable, poles, zeros};
+pub use error::{Error, Result};
+pub use freq::{bode, freq_grid, freqresp, logspace, sigma, Bode, FreqEvaluator};
+pub use interconnect::{append, feedback, hstack, lft, lft_upper, parallel, series, vstack};
+pub use margins::{margin, Margins};
+pub use norms::{h2_norm, hinf_norm, hinf_norm_with, HinfNorm, HinfOptions};
+pub use ss::{ss, StateSpace, Timebase};
+pub use tf::{tf, TransferFunction};
+pub use zpk::{zpk, Zpk};
+
+pub use faer::c64;

@@ -1,0 +1,59 @@
+//! Zero-pole-gain models (SISO): `k·Π(s − zᵢ)/Π(s − pᵢ)`.
+
+use crate::{poly, tf, Error, Result, TransferFunction};
+use faer::c64;
+
+/// A SISO zero-pole-gain model.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Zpk {
+    /// Finite zeros (conjugate-closed).
+    pub zeros: Vec<c64>,
+    /// Poles (conjugate-closed).
+    pub poles: Vec<c64>,
+    /// Gain k (the ratio of the leading coefficients).
+    pub gain: f64,
+}
+
+/// MATLAB's `zpk(z, p, k)`.
+///
+/// # Errors
+/// [`Error::NonFinite`], and [`Error::InvalidArgument`] if zeros or poles are not closed under
+/// conjugation.
+pub fn zpk(zeros: &[c64], poles: &[c64], gain: f64) -> Result<Zpk> {
+    if !gain.is_finite() {
+        return Err(Error::NonFinite {
+            what: "gain",
+            location: "k".into(),
+            value: gain,
+        });
+    }
+    for (what, v) in [("zeros", zeros), ("poles", poles)] {
+        for (k, z) in v.iter().enumerate() {
+            if !(z.re.is_finite() && z.im.is_finite()) {
+                return Err(Error::NonFinite {
+                    what,
+                    location: format!("index {k}"),
+                    value: if z.re.is_finite() { z.im } else { z.re },
+                });
+            }
+        }
+        poly::from_roots(v)?;
+    }
+    Ok(Zpk {
+        zeros: zeros.to_vec(),
+        poles: poles.to_vec(),
+        gain,
+    })
+}
+
+impl Zpk {
+    /// The transfer function `k·poly(z)/poly(p)`.
+    ///
+    /// # Errors
+    /// As [`zpk`].
+    pub fn to_tf(&self) -> Result<TransferFunction> {
+        let num = poly::scale(&poly::from_roots(&self.zeros)?, self.gain);
+        let den = poly::from_roots(&self.poles)?;
+        tf(&num, &den)
+    }
+}
