@@ -58,3 +58,45 @@ def hinf_are_problem(seed, n):
     g = b2 @ b2.T - (b1 @ b1.T) / (gamma * gamma)
     q = c1.T @ c1
     return a, g, q
+
+
+def stable_system(seed, n, m, p, with_d):
+    """testkit::stable_system: block-diagonal stable A with known poles (lightly damped
+    pairs common), strictly block-upper coupling, permuted states; B, C, D uniform."""
+    rng = Rng(seed)
+    a = np.zeros((n, n))
+    block_of = [0] * n
+    k = 0
+    nblock = 0
+    while k < n:
+        u = rng.uniform()
+        if k + 1 < n and u < 0.4:
+            omega = 0.1 + 9.9 * (rng.uniform() + 1.0) / 2.0
+            t = rng.uniform()
+            zeta = 1e-4 if t < -0.5 else (1e-2 if t < 0.0 else 0.05 + 0.95 * t)
+            sigma = -zeta * omega
+            a[k, k] = sigma
+            a[k + 1, k + 1] = sigma
+            a[k, k + 1] = omega
+            a[k + 1, k] = -omega
+            block_of[k] = nblock
+            block_of[k + 1] = nblock
+            k += 2
+        else:
+            a[k, k] = -(0.01 + 9.99 * (rng.uniform() + 1.0) / 2.0)
+            block_of[k] = nblock
+            k += 1
+        nblock += 1
+    for j in range(n):
+        for i in range(n):
+            if block_of[i] < block_of[j]:
+                a[i, j] = 0.5 * rng.uniform()
+    perm = list(range(n))
+    for i in range(n - 1, 0, -1):
+        j = rng.next_u64() % (i + 1)
+        perm[i], perm[j] = perm[j], perm[i]
+    a = a[np.ix_(perm, perm)]
+    b = rng.mat(n, m)
+    c = rng.mat(p, n)
+    d = rng.mat(p, m) if with_d else np.zeros((p, m))
+    return a, b, c, d

@@ -47,7 +47,15 @@ pub fn margin(l: &StateSpace) -> Result<Margins> {
     let mut gm: Option<(f64, f64)> = None;
     let mut prev: Option<(f64, faer::c64)> = None;
     for &w in &grid {
-        let v = val(w)?;
+        // A grid point on an imaginary-axis pole has no finite response: skip it.
+        let v = match val(w) {
+            Ok(v) => v,
+            Err(Error::PoleAtFrequency { .. }) => {
+                prev = None;
+                continue;
+            }
+            Err(e) => return Err(e),
+        };
         if let Some((w0, v0)) = prev {
             if (v0.norm() - 1.0) * (v.norm() - 1.0) <= 0.0 && v0.norm() != v.norm() {
                 let wc = bisect(w0, w, |x| Ok(val(x)?.norm() - 1.0))?;

@@ -106,3 +106,73 @@ pub fn hinf_are_problem(seed: u64, n: usize) -> (Mat<f64>, Mat<f64>, Mat<f64>) {
     let q = c1.transpose() * &c1;
     (a, g, q)
 }
+
+/// A random stable system (A, B, C, D) with known poles, rebuilt from `seed` with exact
+/// arithmetic only (so `tests/reference/rng.py::stable_system` builds the same bits):
+/// A is block diagonal — 2×2 blocks `[σ ω; −ω σ]` with ω ∈ [0.1, 10] and damping ζ = −σ/ω
+/// drawn from {1e-4, 1e-2, [0.05, 1]} (so lightly damped and near-axis poles are common),
+/// and 1×1 blocks in [−10, −0.01] — plus a strictly block-upper-triangular coupling, then
+/// a random permutation of the states (P·A·Pᵀ). B, C and D uniform in [−1, 1); D = 0 unless
+/// `with_d`. Draw order: block structure, coupling, permutation, B, C, D.
+pub fn stable_system(
+    seed: u64,
+    n: usize,
+    m: usize,
+    p: usize,
+    with_d: bool,
+) -> (Mat<f64>, Mat<f64>, Mat<f64>, Mat<f64>) {
+    let mut rng = Rng::new(seed);
+    let mut a = Mat::<f64>::zeros(n, n);
+    let mut block_of = vec![0usize; n];
+    let mut k = 0;
+    let mut nblock = 0;
+    while k < n {
+        let u = rng.uniform();
+        if k + 1 < n && u < 0.4 {
+            let omega = 0.1 + 9.9 * (rng.uniform() + 1.0) / 2.0;
+            let t = rng.uniform();
+            let zeta = if t < -0.5 {
+                1e-4
+            } else if t < 0.0 {
+                1e-2
+            } else {
+                0.05 + 0.95 * t
+            };
+            let sigma = -zeta * omega;
+            a[(k, k)] = sigma;
+            a[(k + 1, k + 1)] = sigma;
+            a[(k, k + 1)] = omega;
+            a[(k + 1, k)] = -omega;
+            block_of[k] = nblock;
+            block_of[k + 1] = nblock;
+            k += 2;
+        } else {
+            a[(k, k)] = -(0.01 + 9.99 * (rng.uniform() + 1.0) / 2.0);
+            block_of[k] = nblock;
+            k += 1;
+        }
+        nblock += 1;
+    }
+    for j in 0..n {
+        for i in 0..n {
+            if block_of[i] < block_of[j] {
+                a[(i, j)] = 0.5 * rng.uniform();
+            }
+        }
+    }
+    // Fisher–Yates with the generator's bits.
+    let mut perm: Vec<usize> = (0..n).collect();
+    for i in (1..n).rev() {
+        let j = (rng.next_u64() % (i as u64 + 1)) as usize;
+        perm.swap(i, j);
+    }
+    let a = Mat::from_fn(n, n, |i, j| a[(perm[i], perm[j])]);
+    let b = rng.mat(n, m);
+    let c = rng.mat(p, n);
+    let d = if with_d {
+        rng.mat(p, m)
+    } else {
+        Mat::zeros(p, m)
+    };
+    (a, b, c, d)
+}
