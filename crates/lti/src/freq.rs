@@ -69,12 +69,14 @@ impl FreqEvaluator {
                 x[i + j * n] = c64::new(self.qb[(i, j)], 0.0);
             }
         }
+        // |re| + |im| (LAPACK's cabs1) for pivoting: no square roots in the hot loop.
+        let cabs1 = |v: c64| v.re.abs() + v.im.abs();
         let scale = mm
             .iter()
-            .fold(0.0f64, |a, v| a.max(v.norm()))
+            .fold(0.0f64, |a, v| a.max(cabs1(*v)))
             .max(f64::MIN_POSITIVE);
         for k in 0..n.saturating_sub(1) {
-            if mm[(k + 1) + k * n].norm() > mm[k + k * n].norm() {
+            if cabs1(mm[(k + 1) + k * n]) > cabs1(mm[k + k * n]) {
                 for j in k..n {
                     mm.swap(k + j * n, (k + 1) + j * n);
                 }
@@ -83,7 +85,7 @@ impl FreqEvaluator {
                 }
             }
             let piv = mm[k + k * n];
-            if piv.norm() <= f64::EPSILON * scale {
+            if cabs1(piv) <= f64::EPSILON * scale {
                 return Err(Error::PoleAtFrequency { omega });
             }
             let l = mm[(k + 1) + k * n] / piv;
@@ -98,7 +100,7 @@ impl FreqEvaluator {
                 }
             }
         }
-        if n > 0 && mm[(n - 1) + (n - 1) * n].norm() <= f64::EPSILON * scale {
+        if n > 0 && cabs1(mm[(n - 1) + (n - 1) * n]) <= f64::EPSILON * scale {
             return Err(Error::PoleAtFrequency { omega });
         }
         for j in 0..m {

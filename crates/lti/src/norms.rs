@@ -114,14 +114,20 @@ pub fn hinf_norm_with(sys: &StateSpace, opts: &HinfOptions) -> Result<HinfNorm> 
             .unwrap_or(0.0))
     };
 
-    // Initial lower bound: ω = 0, the poles' natural frequencies and imaginary parts, ∞.
+    // Initial lower bound: ω = 0, ∞, and the natural frequencies of the (at most 8) most
+    // lightly damped poles — the likely peaks (Bruinsma & Steinbuch use the single most
+    // resonant one). The level-set iteration finds the global peak from any start; a good
+    // start saves iterations.
     let (mut gamma_lb, mut peak) = (sigma_d, f64::INFINITY);
     let mut candidates = vec![0.0];
-    for pl in &poles {
+    let mut resonant: Vec<c64> = poles.iter().copied().filter(|pl| pl.im > 0.0).collect();
+    resonant.sort_by(|x, y| (y.im / -y.re).total_cmp(&(x.im / -x.re)));
+    for pl in resonant.iter().take(8) {
         candidates.push(pl.norm());
-        if pl.im > 0.0 {
-            candidates.push(pl.im);
-        }
+        candidates.push(pl.im);
+    }
+    if let Some(slow) = poles.iter().map(|p| p.norm()).min_by(f64::total_cmp) {
+        candidates.push(slow);
     }
     for w in candidates {
         let s = smax(w)?;

@@ -111,11 +111,12 @@ pub(crate) fn lahqr(h: &mut Sq, z: &mut Sq, ilo: usize, ihi: usize) -> QrResult 
             h.d[(i - 1) + i * ld] = s.b;
             h.d[i + (i - 1) * ld] = s.c;
             h.d[i + i * ld] = s.d;
-            if i + 1 < n {
-                h.rot_rows(i - 1, i, i + 1..n, s.cs, s.sn);
-            }
-            h.rot_cols(i - 1, i, 0..i - 1, s.cs, s.sn);
+            // The rest of T and Z only when the Schur form is wanted (not for eigenvalues).
             if z.n > 0 {
+                if i + 1 < n {
+                    h.rot_rows(i - 1, i, i + 1..n, s.cs, s.sn);
+                }
+                h.rot_cols(i - 1, i, 0..i - 1, s.cs, s.sn);
                 z.rot_cols(i - 1, i, 0..z.n, s.cs, s.sn);
             }
         }
@@ -235,6 +236,9 @@ fn sweep_impl<const AVX: bool>(
     s2: (f64, f64),
 ) {
     let (n, ld) = (h.n, h.ld);
+    // With the Schur form wanted the reflectors act on whole rows and columns of H; for
+    // eigenvalues only (no Z) on the active block l..=i alone (dlahqr's I1, I2).
+    let (i1, i2) = if z.n > 0 { (0, n) } else { (l, i + 1) };
     let (nz, zld) = (z.n, z.ld);
     let mut v = first_column(h, m, s1, s2);
     for k in m..i {
@@ -264,19 +268,19 @@ fn sweep_impl<const AVX: bool>(
         if nr == 3 {
             let v3 = v[2];
             let t3 = t1 * v3;
-            apply_rows3(&mut h.d, ld, k, k..n, v2, v3, t1, t2, t3);
+            apply_rows3(&mut h.d, ld, k, k..i2, v2, v3, t1, t2, t3);
             let top = (k + 3).min(i);
-            apply_cols3::<AVX>(&mut h.d, ld, k, 0..top + 1, v2, v3, t1, t2, t3);
+            apply_cols3::<AVX>(&mut h.d, ld, k, i1..top + 1, v2, v3, t1, t2, t3);
             if nz > 0 {
                 apply_cols3::<AVX>(&mut z.d, zld, k, 0..nz, v2, v3, t1, t2, t3);
             }
         } else {
-            for j in k..n {
+            for j in k..i2 {
                 let sum = h.d[k + j * ld] + v2 * h.d[(k + 1) + j * ld];
                 h.d[k + j * ld] -= sum * t1;
                 h.d[(k + 1) + j * ld] -= sum * t2;
             }
-            apply_cols2::<AVX>(&mut h.d, ld, k, 0..i + 1, v2, t1, t2);
+            apply_cols2::<AVX>(&mut h.d, ld, k, i1..i + 1, v2, t1, t2);
             if nz > 0 {
                 apply_cols2::<AVX>(&mut z.d, zld, k, 0..nz, v2, t1, t2);
             }

@@ -169,7 +169,7 @@ fn small_block(h: &mut Sq, z: &mut Sq, ktop: usize, kbot: usize) -> QrResult {
             );
         }
     }
-    apply_window(h, z, &v, ktop, kbot, n);
+    apply_window(h, z, &v, ktop, kbot, n, ktop);
     Ok(())
 }
 
@@ -344,7 +344,7 @@ fn aed(
             );
         }
     }
-    apply_window(h, z, &v, kwtop, kbot, n);
+    apply_window(h, z, &v, kwtop, kbot, n, ktop);
     (jw - ns, shifts)
 }
 
@@ -367,20 +367,24 @@ fn bottom_shifts(h: &Sq, kbot: usize) -> Vec<(f64, f64)> {
 
 /// `H[..kwtop, w] ← H[..kwtop, w]·V`, `H[w, kbot..] ← Vᵀ·H[w, kbot..]`, `Z[:, w] ← Z[:, w]·V`
 /// for the window w = kwtop..kbot (matrix multiplies through faer).
-fn apply_window(h: &mut Sq, z: &mut Sq, v: &Sq, kwtop: usize, kbot: usize, n: usize) {
+///
+/// For eigenvalues only (0×0 Z) the update is confined to the active block starting at
+/// `ktop`: the rows `ktop..kwtop` above the window; nothing right of it.
+fn apply_window(h: &mut Sq, z: &mut Sq, v: &Sq, kwtop: usize, kbot: usize, n: usize, ktop: usize) {
     use faer::linalg::matmul::matmul;
     use faer::reborrow::ReborrowMut;
     use faer::{Accum, Par};
     let jw = kbot - kwtop;
     let vm = v.as_ref();
+    let (r0, cend) = if z.n > 0 { (0, n) } else { (ktop, kbot) };
     {
         let hm = h.as_ref();
-        let above = hm.submatrix(0, kwtop, kwtop, jw).to_owned();
-        let right = hm.submatrix(kwtop, kbot, jw, n - kbot).to_owned();
+        let above = hm.submatrix(r0, kwtop, kwtop - r0, jw).to_owned();
+        let right = hm.submatrix(kwtop, kbot, jw, cend - kbot).to_owned();
         let mut hmut = h.as_mut();
-        if kwtop > 0 {
+        if kwtop > r0 {
             matmul(
-                hmut.rb_mut().submatrix_mut(0, kwtop, kwtop, jw),
+                hmut.rb_mut().submatrix_mut(r0, kwtop, kwtop - r0, jw),
                 Accum::Replace,
                 above.as_ref(),
                 vm,
@@ -388,9 +392,9 @@ fn apply_window(h: &mut Sq, z: &mut Sq, v: &Sq, kwtop: usize, kbot: usize, n: us
                 Par::Seq,
             );
         }
-        if kbot < n {
+        if kbot < cend {
             matmul(
-                hmut.rb_mut().submatrix_mut(kwtop, kbot, jw, n - kbot),
+                hmut.rb_mut().submatrix_mut(kwtop, kbot, jw, cend - kbot),
                 Accum::Replace,
                 vm.transpose(),
                 right.as_ref(),
