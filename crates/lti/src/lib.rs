@@ -8,6 +8,7 @@
 //!   [`lft_upper`], negation, scaling and inversion.
 //! - Analysis: [`poles`], [`zeros`], [`is_stable`], [`dcgain`], [`freqresp`], [`sigma`],
 //!   [`bode`], [`margin`], [`hinf_norm`], [`h2_norm`].
+//! - Time responses with exact zero-order hold: [`step`], [`impulse`], [`initial`], [`lsim`].
 //!
 //! Continuous time throughout. Every constructor validates sizes and finiteness; every
 //! fallible function returns a [`Result`] whose [`Error`] names what failed.
@@ -25,6 +26,7 @@ mod norms;
 pub mod poly;
 mod ss;
 mod tf;
+mod time;
 mod zpk;
 
 pub use analysis::{dcgain, is_stable, poles, zeros};
@@ -35,6 +37,7 @@ pub use margins::{margin, Margins};
 pub use norms::{h2_norm, hinf_norm, hinf_norm_with, HinfNorm, HinfOptions};
 pub use ss::{ss, StateSpace, Timebase};
 pub use tf::{tf, TransferFunction};
+pub use time::{c2d_zoh, impulse, initial, lsim, step, TimeResponse};
 pub use zpk::{zpk, Zpk};
 
 pub use faer::c64;

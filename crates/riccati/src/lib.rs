@@ -8,7 +8,8 @@
 //!   MATLAB and python-control;
 //! - [`dare`]: the discrete-time LQR Riccati equation (Schur method on the symplectic matrix);
 //! - [`lyap`] and [`sylvester`]: Bartels–Stewart;
-//! - [`balance`]: Parlett–Reinsch balancing.
+//! - [`balance`]: Parlett–Reinsch balancing;
+//! - [`expm`]: the matrix exponential (Padé scaling and squaring, Higham 2005).
 //!
 //! Every routine validates its input and returns a [`Result`] whose [`Error`] names the
 //! matrix and the assumption that failed. Nothing here prints, reads files or panics on bad
@@ -24,6 +25,7 @@ mod care;
 mod check;
 mod dare;
 mod error;
+mod expm;
 mod kernels;
 mod qr;
 mod reorder;
@@ -34,6 +36,7 @@ pub use balance::{balance, Balanced};
 pub use care::{are, are_residual, care, AreOptions, AreSolution, CareSolution};
 pub use dare::{dare, DareSolution};
 pub use error::{Error, Result};
+pub use expm::expm;
 pub use reorder::ordschur;
 pub use schur::{eigenvalues, hessenberg, schur, Hessenberg, Schur};
 pub use sylvester::{lyap, sylvester};
