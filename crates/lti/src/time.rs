@@ -62,7 +62,8 @@ fn uniform_step(t: &[f64]) -> Result<f64> {
         });
     }
     for (k, w) in t.windows(2).enumerate() {
-        if !((w[1] - w[0] - h).abs() <= 1e-9 * h) {
+        let dev = (w[1] - w[0] - h).abs();
+        if dev.is_nan() || dev > 1e-9 * h {
             return Err(Error::InvalidArgument {
                 name: "t",
                 reason: format!(
@@ -87,7 +88,7 @@ pub fn lsim(
     t: &[f64],
     x0: Option<&[f64]>,
 ) -> Result<TimeResponse> {
-    let (n, m, p) = (sys.nstates(), sys.ninputs(), sys.noutputs());
+    let (n, m) = (sys.nstates(), sys.ninputs());
     let steps = t.len();
     if u.nrows() != m || u.ncols() != steps {
         return Err(Error::Dimension {
