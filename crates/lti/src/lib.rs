@@ -8,6 +8,8 @@
 //!   [`lft_upper`], negation, scaling and inversion.
 //! - Analysis: [`poles`], [`zeros`], [`is_stable`], [`dcgain`], [`freqresp`], [`sigma`],
 //!   [`bode`], [`margin`], [`hinf_norm`], [`h2_norm`].
+//! - Structure: [`is_controllable`], [`is_observable`] (orthogonal staircase), [`minreal`],
+//!   [`ctrb`], [`obsv`].
 //! - Time responses with exact zero-order hold: [`step`], [`impulse`], [`initial`], [`lsim`].
 //!
 //! Continuous time throughout. Every constructor validates sizes and finiteness; every
@@ -25,6 +27,7 @@ mod margins;
 mod norms;
 pub mod poly;
 mod ss;
+mod structure;
 mod tf;
 mod time;
 mod zpk;
@@ -36,6 +39,9 @@ pub use interconnect::{append, feedback, hstack, lft, lft_upper, parallel, serie
 pub use margins::{margin, Margins};
 pub use norms::{h2_norm, hinf_norm, hinf_norm_with, HinfNorm, HinfOptions};
 pub use ss::{ss, StateSpace, Timebase};
+pub use structure::{
+    controllable_dimension, ctrb, is_controllable, is_observable, minreal, obsv, STAIRCASE_TOL,
+};
 pub use tf::{tf, TransferFunction};
 pub use time::{c2d_zoh, impulse, initial, lsim, step, TimeResponse};
 pub use zpk::{zpk, Zpk};
