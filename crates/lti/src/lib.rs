@@ -23,6 +23,7 @@ mod convert;
 mod error;
 mod freq;
 mod interconnect;
+pub mod interop;
 mod margins;
 mod norms;
 pub mod poly;
