@@ -62,8 +62,9 @@ pub fn hinf_norm(sys: &StateSpace) -> Result<HinfNorm> {
 ///
 /// Starting from the largest σ_max at ω = 0, at the poles' natural frequencies and at
 /// infinity, each step takes γ = (1 + 2·tol)·γ_lb, finds the imaginary eigenvalues ωᵢ of
-/// H(γ) and moves γ_lb to the largest σ_max at the midpoints of consecutive ωᵢ; with none,
-/// γ_lb is within the tolerance. Quadratically convergent.
+/// H(γ) and moves γ_lb to the largest σ_max at the midpoints of consecutive ωᵢ, refined by a
+/// golden-section search inside the best intervals; with no imaginary eigenvalue, γ_lb is
+/// within the tolerance. Quadratically convergent, usually two eigenvalue problems.
 ///
 /// Convention: the H∞ norm is defined here for stable systems only; an unstable model (any
 /// pole with Re ≥ 0) is [`Error::Unstable`], not an infinite value.
@@ -144,9 +145,6 @@ pub fn hinf_norm_with(sys: &StateSpace, opts: &HinfOptions) -> Result<HinfNorm> 
         });
     }
     let (a, b, c) = (sys.a(), sys.b(), sys.c());
-    // The interval of imaginary-eigenvalue frequencies whose midpoint last raised γ_lb: the
-    // peak lies in it, and a final golden-section search there pins its frequency.
-    let mut bracket: Option<(f64, f64)> = None;
     for iter in 1..=opts.max_iter {
         let gamma = (1.0 + 2.0 * opts.tol) * gamma_lb;
         let h = hamiltonian(a, b, c, d, gamma);
@@ -156,7 +154,11 @@ pub fn hinf_norm_with(sys: &StateSpace, opts: &HinfOptions) -> Result<HinfNorm> 
             .map(|l| l.im)
             .collect();
         if omegas.is_empty() {
-            return refine_peak(&smax, gamma_lb, peak, bracket, iter);
+            return Ok(HinfNorm {
+                norm: gamma_lb,
+                peak_frequency: peak,
+                iterations: iter,
+            });
         }
         omegas.sort_by(f64::total_cmp);
         omegas.dedup();
@@ -167,20 +169,35 @@ pub fn hinf_norm_with(sys: &StateSpace, opts: &HinfOptions) -> Result<HinfNorm> 
         } else {
             omegas.windows(2).map(|w| (w[0], w[1])).collect()
         };
+        // σ_max at each midpoint (Bruinsma–Steinbuch), then a golden-section search inside
+        // the best intervals: frequency evaluations cost O(n²) against the O(n³) of a
+        // Hamiltonian eigenvalue problem, and landing on the local peak usually leaves the
+        // next level set empty, so the iteration ends one eigenvalue problem sooner.
+        let mut scored = Vec::with_capacity(intervals.len());
         for (lo, hi) in intervals {
             let w = 0.5 * (lo + hi);
-            let s = smax(w)?;
+            scored.push((smax(w)?, w, lo, hi));
+        }
+        scored.sort_by(|x, y| y.0.total_cmp(&x.0));
+        for &(s_mid, w_mid, lo, hi) in scored.iter().take(REFINED_INTERVALS) {
+            if s_mid <= gamma_lb {
+                break;
+            }
+            let (w, s) = golden_max(&smax, lo, hi, (w_mid, s_mid))?;
             if s > gamma_lb {
                 gamma_lb = s;
                 peak = w;
-                bracket = Some((lo, hi));
                 improved = true;
             }
         }
         if !improved {
             // The imaginary eigenvalues are rounding artefacts of a level within the
             // tolerance of the peak: γ_lb is converged.
-            return refine_peak(&smax, gamma_lb, peak, bracket, iter);
+            return Ok(HinfNorm {
+                norm: gamma_lb,
+                peak_frequency: peak,
+                iterations: iter,
+            });
         }
     }
     Err(Error::NoConvergence {
@@ -189,49 +206,50 @@ pub fn hinf_norm_with(sys: &StateSpace, opts: &HinfOptions) -> Result<HinfNorm> 
     })
 }
 
-/// Golden-section search for the maximum of σ_max on the last bracket (80 steps at most;
-/// σ_max is flat at its peak, so the frequency settles to about √ε relative).
-fn refine_peak(
+/// Intervals refined by golden-section search per level-set iteration.
+const REFINED_INTERVALS: usize = 1;
+
+/// Golden-section search for a maximum of σ_max on [lo, hi], starting from the midpoint
+/// value `start`: 32 steps shrink the interval by 0.618³² ≈ 2e-7, and σ_max is quadratic
+/// at its peak, so the value is then within ~1e-13 relative of the local maximum (the
+/// frequency only to ~1e-7). Returns the best (ω, σ_max).
+fn golden_max(
     smax: &impl Fn(f64) -> Result<f64>,
-    mut gamma: f64,
-    mut peak: f64,
-    bracket: Option<(f64, f64)>,
-    iterations: usize,
-) -> Result<HinfNorm> {
-    if let Some((mut lo, mut hi)) = bracket.filter(|(lo, hi)| hi > lo) {
-        let r = 0.5 * (5f64.sqrt() - 1.0);
-        let (mut x1, mut x2) = (hi - r * (hi - lo), lo + r * (hi - lo));
-        let (mut f1, mut f2) = (smax(x1)?, smax(x2)?);
-        for _ in 0..80 {
-            if hi - lo <= 1e-12 * hi {
-                break;
-            }
-            if f1 >= f2 {
-                hi = x2;
-                x2 = x1;
-                f2 = f1;
-                x1 = hi - r * (hi - lo);
-                f1 = smax(x1)?;
-            } else {
-                lo = x1;
-                x1 = x2;
-                f1 = f2;
-                x2 = lo + r * (hi - lo);
-                f2 = smax(x2)?;
-            }
+    mut lo: f64,
+    mut hi: f64,
+    start: (f64, f64),
+) -> Result<(f64, f64)> {
+    let mut best = start;
+    if hi <= lo {
+        return Ok(best);
+    }
+    let r = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut x1, mut x2) = (hi - r * (hi - lo), lo + r * (hi - lo));
+    let (mut f1, mut f2) = (smax(x1)?, smax(x2)?);
+    for _ in 0..32 {
+        if hi - lo <= 1e-12 * hi {
+            break;
         }
-        for (x, f) in [(x1, f1), (x2, f2)] {
-            if f > gamma {
-                gamma = f;
-                peak = x;
-            }
+        if f1 >= f2 {
+            hi = x2;
+            x2 = x1;
+            f2 = f1;
+            x1 = hi - r * (hi - lo);
+            f1 = smax(x1)?;
+        } else {
+            lo = x1;
+            x1 = x2;
+            f1 = f2;
+            x2 = lo + r * (hi - lo);
+            f2 = smax(x2)?;
         }
     }
-    Ok(HinfNorm {
-        norm: gamma,
-        peak_frequency: peak,
-        iterations,
-    })
+    for (x, f) in [(x1, f1), (x2, f2)] {
+        if f > best.1 {
+            best = (x, f);
+        }
+    }
+    Ok(best)
 }
 
 /// The Hamiltonian H(γ) of [`hinf_norm_with`].
