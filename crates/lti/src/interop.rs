@@ -1,14 +1,12 @@
 //! Conversions to and from nalgebra and ndarray matrices (cargo features `nalgebra` and
 //! `ndarray`). The toolkit computes with `faer::Mat<f64>`; these are copies at the boundary.
 
-use crate::{Result, StateSpace};
-use faer::Mat;
-
 /// nalgebra interop (feature `nalgebra`).
 #[cfg(feature = "nalgebra")]
 pub mod nalgebra {
-    use super::*;
+    use crate::{Result, StateSpace};
     use ::nalgebra::DMatrix;
+    use faer::Mat;
 
     /// A faer matrix with the entries of a nalgebra `DMatrix`.
     pub fn from_nalgebra(m: &DMatrix<f64>) -> Mat<f64> {
@@ -54,8 +52,9 @@ pub mod nalgebra {
 /// ndarray interop (feature `ndarray`).
 #[cfg(feature = "ndarray")]
 pub mod ndarray {
-    use super::*;
+    use crate::{Result, StateSpace};
     use ::ndarray::Array2;
+    use faer::Mat;
 
     /// A faer matrix with the entries of an ndarray `Array2`.
     pub fn from_ndarray(m: &Array2<f64>) -> Mat<f64> {
@@ -101,7 +100,7 @@ pub mod ndarray {
 #[cfg(test)]
 mod tests {
     #[allow(unused_imports)]
-    use super::*;
+    use crate::StateSpace;
 
     #[cfg(feature = "nalgebra")]
     #[test]

@@ -1,16 +1,73 @@
-//! LQR depth controller for the AUV heave model of the paper (eq. 42), solved with the
-//! toolkit's CARE and checked against the defining equation — the README's "run" command
-//! until the design CLI lands.
+//! The AUV depth loop of the paper, as far as the toolkit reaches today — the README's
+//! "run" command until the `hinf-design` CLI lands:
 //!
-//! Plant: ẋ = A·x + B·u with x = [w, z] (heave velocity, depth), u = F_z (N):
-//! A = [[−0.96, 0], [1, 0]], B = [0.0095, 0]ᵀ. Weights: Q = diag(0, 1) on depth, R = 1e-4.
+//! 1. analysis of the paper's H∞ loop: G = 0.0095/(s(s + 0.96)) (eq. 42) with the printed
+//!    K(s), its stability, margins, ‖[W1·S; W2·K·S; W3·T]‖∞ with the weights of eq. (43),
+//!    and its step response;
+//! 2. an LQR depth controller for the same plant (CARE), checked against its closed form;
+//! 3. a 128-state CARE, Lyapunov equation and Schur decomposition with their residuals.
 //!
-//! Run: `cargo run --release --example lqr`
+//! Run: `cargo run --release --example depth_loop`
 
 use faer::mat;
+use hinf_toolkit::lti::{
+    self, feedback, hinf_norm, is_stable, margin, series, tf, vstack, StateSpace,
+};
 use hinf_toolkit::riccati::{are_residual, care, lyap, schur, AreOptions};
 
-fn main() -> Result<(), hinf_toolkit::riccati::Error> {
+fn paper_loop() -> Result<(), lti::Error> {
+    let g = tf(&[0.0095], &[1.0, 0.96, 0.0])?.to_ss()?;
+    let k = tf(
+        &[1078.0, 3912.0, 2766.0, 4.031],
+        &[1.0, 7.722, 24.58, 30.75, 0.3051],
+    )?
+    .to_ss()?;
+    let one = StateSpace::gain(mat![[1.0]])?;
+    let l = series(&k, &g)?;
+    let t = feedback(&l, &one, -1.0)?;
+    let s = feedback(&one, &l, -1.0)?;
+    let ks = feedback(&k, &g, -1.0)?;
+    println!("The paper's H∞ depth loop: G = 0.0095/(s(s+0.96)), K(s) as printed in the paper");
+    println!("  closed loop stable: {}", is_stable(&t)?);
+    let m = margin(&l)?;
+    if let (Some(gm), Some(wpc), Some(pm), Some(wgc)) = (
+        m.gain_margin,
+        m.phase_crossover,
+        m.phase_margin_deg,
+        m.gain_crossover,
+    ) {
+        println!(
+            "  gain margin {gm:.4} ({:.2} dB) at {wpc:.4} rad/s",
+            20.0 * gm.log10()
+        );
+        println!("  phase margin {pm:.2}° at {wgc:.4} rad/s");
+    }
+    let w1 = tf(&[10.0], &[100.0, 1.0])?.to_ss()?;
+    let w2 = StateSpace::gain(mat![[1.0 / 1000.0]])?;
+    let w3 = tf(&[1.0, 550.0], &[300.0, 800.0])?.to_ss()?;
+    let n = vstack(
+        &vstack(&series(&s, &w1)?, &series(&ks, &w2)?)?,
+        &series(&t, &w3)?,
+    )?;
+    let h = hinf_norm(&n)?;
+    println!(
+        "  ‖[W1·S; W2·K·S; W3·T]‖∞ = {:.5} at {:.4} rad/s (weights of eq. 43)",
+        h.norm, h.peak_frequency
+    );
+    let tgrid: Vec<f64> = (0..=200).map(|i| i as f64 * 0.05).collect();
+    let step = lti::step(&t, &tgrid)?.remove(0);
+    let (peak, at) = (0..tgrid.len())
+        .map(|i| (step.y[(0, i)], tgrid[i]))
+        .fold((f64::MIN, 0.0), |a, b| if b.0 > a.0 { b } else { a });
+    println!(
+        "  unit depth step: peak {peak:.3} at t = {at:.2} s, y(10 s) = {:.4}\n",
+        step.y[(0, tgrid.len() - 1)]
+    );
+    Ok(())
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    paper_loop()?;
     let a = mat![[-0.96, 0.0], [1.0, 0.0]];
     let b = mat![[0.0095], [0.0]];
     let q = mat![[0.0, 0.0], [0.0, 1.0]];
