@@ -41,13 +41,15 @@ const MARKOV_TOL: f64 = 1e-10;
 ///   (first Markov parameter `c·A^{r−1}·b` above 1e-10·‖c‖‖A‖^{r−1}‖b‖), the eigenvalues of
 ///   the zero dynamics `A − b·(cA^{r−1}b)⁻¹·cA^r` on the kernel of `[c; cA; …; cA^{r−1}]`.
 /// - Square MIMO with invertible D: the eigenvalues of `A − B·D⁻¹·C`.
+/// - Otherwise (MIMO): the Emami-Naeini–Van Dooren reduction to a square system with
+///   invertible D (SLICOT AB08ND's method), then as above.
 ///
 /// Decoupling (uncontrollable or unobservable) modes are invariant zeros too, as in
 /// MATLAB's `tzero` on a non-minimal realisation.
 ///
 /// # Errors
-/// [`Error::Unsupported`] for non-square systems and square MIMO systems with singular D
-/// (the general case needs a staircase reduction of the Rosenbrock pencil, not here yet).
+/// [`Error::Unsupported`] for a degenerate system (normal rank below min(p, m), so every s
+/// is a zero).
 pub fn zeros(sys: &StateSpace) -> Result<Vec<c64>> {
     Ok(zeros_and_gain(sys)?.0)
 }
@@ -79,10 +81,7 @@ fn zeros_and_gain(sys: &StateSpace) -> Result<(Vec<c64>, f64)> {
         }
     }
     if m != 1 || p != 1 {
-        return Err(Error::Unsupported {
-            what: "zeros",
-            case: format!("a {p}×{m} system whose D is not square and invertible"),
-        });
+        return Ok((mimo_zeros(a, b, c, d)?, f64::NAN));
     }
     // SISO with d = 0: relative degree from the Markov parameters.
     let anorm = a.norm_l2();
@@ -112,6 +111,123 @@ fn zeros_and_gain(sys: &StateSpace) -> Result<(Vec<c64>, f64)> {
     }
     // Every Markov parameter vanishes: G ≡ 0, no zeros.
     Ok((Vec::new(), 0.0))
+}
+
+/// Transmission (invariant) zeros of a MIMO model by the reduction of Emami-Naeini & Van
+/// Dooren ("Computation of zeros of linear multivariable systems", Automatica 18, 1982):
+/// output decoupling steps until D has full row rank, the same on the dual system, then the
+/// eigenvalues of `A − B·D⁻¹·C` of the reduced square system. Rank decisions by SVD with
+/// the relative tolerance [`crate::STAIRCASE_TOL`].
+fn mimo_zeros(a: &Mat<f64>, b: &Mat<f64>, c: &Mat<f64>, d: &Mat<f64>) -> Result<Vec<c64>> {
+    let scale = a
+        .norm_l2()
+        .max(b.norm_l2())
+        .max(c.norm_l2())
+        .max(d.norm_l2())
+        .max(f64::MIN_POSITIVE);
+    let tol = crate::STAIRCASE_TOL * scale;
+    let (a1, b1, c1, d1) = reduce(a.clone(), b.clone(), c.clone(), d.clone(), tol)?;
+    let (a2, b2, c2, d2) = reduce(
+        a1.transpose().to_owned(),
+        c1.transpose().to_owned(),
+        b1.transpose().to_owned(),
+        d1.transpose().to_owned(),
+        tol,
+    )?;
+    let (af, bf, cf, df) = (
+        a2.transpose().to_owned(),
+        c2.transpose().to_owned(),
+        b2.transpose().to_owned(),
+        d2.transpose().to_owned(),
+    );
+    if af.nrows() == 0 {
+        return Ok(Vec::new());
+    }
+    if df.nrows() != df.ncols() {
+        return Err(Error::Unsupported {
+            what: "zeros",
+            case: "a degenerate system (normal rank below min(outputs, inputs): every s is a zero)"
+                .into(),
+        });
+    }
+    let lu = df.partial_piv_lu();
+    let az = &af - &bf * lu.solve(&cf);
+    Ok(riccati::eigenvalues(az.as_ref())?)
+}
+
+/// Output-decoupling reduction: returns a system with the same finite zeros whose D has
+/// full row rank. Each pass either removes identically-zero outputs or at least one state,
+/// so at most n + p passes run.
+fn reduce(
+    mut a: Mat<f64>,
+    mut b: Mat<f64>,
+    mut c: Mat<f64>,
+    mut d: Mat<f64>,
+    tol: f64,
+) -> Result<(Mat<f64>, Mat<f64>, Mat<f64>, Mat<f64>)> {
+    let svd_err = |_| Error::NoConvergence {
+        what: "SVD in the zero reduction",
+        iterations: 0,
+    };
+    let bound = a.nrows() + d.nrows() + 1;
+    for _ in 0..bound {
+        let (n, m, p) = (a.nrows(), d.ncols(), d.nrows());
+        if p == 0 {
+            break;
+        }
+        let svd = d.svd().map_err(svd_err)?;
+        let sd = svd.S().column_vector();
+        let rho = (0..sd.nrows()).filter(|&i| sd[i] > tol).count();
+        if rho == p {
+            break;
+        }
+        let ut = svd.U().transpose().to_owned();
+        let (ud, uc) = (&ut * &d, &ut * &c);
+        let d1 = ud.as_ref().submatrix(0, 0, rho, m).to_owned();
+        let c1 = uc.as_ref().submatrix(0, 0, rho, n).to_owned();
+        let c2 = uc.as_ref().submatrix(rho, 0, p - rho, n).to_owned();
+        if n == 0 {
+            c = c1;
+            d = d1;
+            break;
+        }
+        let svd2 = c2.svd().map_err(svd_err)?;
+        let s2 = svd2.S().column_vector();
+        let r = (0..s2.nrows()).filter(|&i| s2[i] > tol).count();
+        if r == 0 {
+            // Those outputs vanish identically: drop them.
+            c = c1;
+            d = d1;
+            continue;
+        }
+        // W = [null space of C2, its row space]: C2·W = [0, C22].
+        let v = svd2.V();
+        let w = Mat::from_fn(n, n, |i, j| {
+            if j < n - r {
+                v[(i, r + j)]
+            } else {
+                v[(i, j - (n - r))]
+            }
+        });
+        let aw = w.transpose() * &a * &w;
+        let bw = w.transpose() * &b;
+        let c1w = &c1 * &w;
+        let k = n - r;
+        let a11 = aw.as_ref().submatrix(0, 0, k, k).to_owned();
+        let a21 = aw.as_ref().submatrix(k, 0, r, k).to_owned();
+        let b1 = bw.as_ref().submatrix(0, 0, k, m).to_owned();
+        let b2 = bw.as_ref().submatrix(k, 0, r, m).to_owned();
+        let mut cn = Mat::zeros(rho + r, k);
+        cn.as_mut()
+            .submatrix_mut(0, 0, rho, k)
+            .copy_from(c1w.as_ref().submatrix(0, 0, rho, k));
+        cn.as_mut().submatrix_mut(rho, 0, r, k).copy_from(&a21);
+        let mut dn = Mat::zeros(rho + r, m);
+        dn.as_mut().submatrix_mut(0, 0, rho, m).copy_from(&d1);
+        dn.as_mut().submatrix_mut(rho, 0, r, m).copy_from(&b2);
+        (a, b, c, d) = (a11, b1, cn, dn);
+    }
+    Ok((a, b, c, d))
 }
 
 impl StateSpace {

@@ -305,3 +305,66 @@ fn bode_phase_is_unwrapped_and_margins_of_textbook_loops() {
     let pm = m.phase_margin_deg.unwrap();
     assert!(pm > 50.0 && pm < 55.0, "{pm}");
 }
+
+#[test]
+fn mimo_zeros_match_slicot_ab08nd() {
+    // Reference: python-control 0.10.2 `ss(A, B, C, D).zeros()` (SLICOT AB08ND) on
+    // testkit::stable_system(seed, n, m, p, with_d); see tests/reference/lti_zeros.py.
+    let cases: [(u64, usize, usize, usize, bool, &[(f64, f64)]); 5] = [
+        (
+            11,
+            5,
+            2,
+            2,
+            false,
+            &[
+                (-3.88401793, -3.99639479),
+                (-3.88401793, 3.99639479),
+                (3.02550046, 0.0),
+            ],
+        ),
+        (
+            12,
+            6,
+            2,
+            2,
+            true,
+            &[
+                (-3.399785, -1.25808586),
+                (-3.399785, 1.25808586),
+                (-1.9921175, -8.0366416),
+                (-1.9921175, 8.0366416),
+                (0.46766422, 0.0),
+                (28.02795643, 0.0),
+            ],
+        ),
+        (13, 7, 3, 2, false, &[]),
+        (14, 4, 2, 3, false, &[]),
+        (
+            15,
+            6,
+            3,
+            3,
+            false,
+            &[(-8.79712631, 0.0), (-5.98790886, 0.0), (12.27990263, 0.0)],
+        ),
+    ];
+    for (seed, n, m, p, with_d, want) in cases {
+        let sys = random_stable(seed, n, m, p, with_d);
+        let mut z = zeros(&sys).unwrap();
+        assert_eq!(z.len(), want.len(), "seed {seed}: {z:?}");
+        for &(re, im) in want {
+            let (idx, dist) = z
+                .iter()
+                .enumerate()
+                .map(|(i, x)| (i, (x - c64::new(re, im)).norm()))
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .unwrap();
+            assert!(
+                dist <= 1e-7 * (1.0 + c64::new(re, im).norm()),
+                "seed {seed}: zero {re}+{im}j nearest at {dist:e}"
+            );
+            z.swap_remove(idx);
+        }
+    }
+}
