@@ -155,6 +155,9 @@ fn mimo_zeros(a: &Mat<f64>, b: &Mat<f64>, c: &Mat<f64>, d: &Mat<f64>) -> Result<
     Ok(riccati::eigenvalues(az.as_ref())?)
 }
 
+/// A state-space quadruple (A, B, C, D).
+type Quad = (Mat<f64>, Mat<f64>, Mat<f64>, Mat<f64>);
+
 /// Output-decoupling reduction: returns a system with the same finite zeros whose D has
 /// full row rank. Each pass either removes identically-zero outputs or at least one state,
 /// so at most n + p passes run.
@@ -164,7 +167,7 @@ fn reduce(
     mut c: Mat<f64>,
     mut d: Mat<f64>,
     tol: f64,
-) -> Result<(Mat<f64>, Mat<f64>, Mat<f64>, Mat<f64>)> {
+) -> Result<Quad> {
     let svd_err = |_| Error::NoConvergence {
         what: "SVD in the zero reduction",
         iterations: 0,

@@ -310,7 +310,8 @@ fn bode_phase_is_unwrapped_and_margins_of_textbook_loops() {
 fn mimo_zeros_match_slicot_ab08nd() {
     // Reference: python-control 0.10.2 `ss(A, B, C, D).zeros()` (SLICOT AB08ND) on
     // testkit::stable_system(seed, n, m, p, with_d); see tests/reference/lti_zeros.py.
-    let cases: [(u64, usize, usize, usize, bool, &[(f64, f64)]); 5] = [
+    type Case = (u64, usize, usize, usize, bool, &'static [(f64, f64)]);
+    let cases: [Case; 5] = [
         (
             11,
             5,
