@@ -14,7 +14,6 @@ forms it inside. Single-threaded BLAS (OPENBLAS_NUM_THREADS=1) for a like-for-li
 
 import os
 import sys
-import timeit
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 os.environ.setdefault("OMP_NUM_THREADS", "1")
@@ -26,16 +25,10 @@ import slycot  # noqa: E402
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "tests", "reference"))
 import rng  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(__file__))
+from common import median_time  # noqa: E402
 
-def median_time(fn, repeat=15):
-    """Median over `repeat` timings of batches lasting about 0.1 s (criterion reports a
-    central estimate too, so the ratio compares like with like)."""
-    import statistics
 
-    number = 1
-    while timeit.timeit(fn, number=number) < 0.1:
-        number *= 2
-    return statistics.median(timeit.repeat(fn, number=number, repeat=repeat)) / number
 
 
 def rust_times():

@@ -12,10 +12,8 @@ OpenBLAS. Median of 15 batches for AB13DD, criterion's estimate for the toolkit.
 
 import os
 import re
-import statistics
 import subprocess
 import sys
-import timeit
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
@@ -25,14 +23,12 @@ import slycot  # noqa: E402
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "tests", "reference"))
 import rng  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(__file__))
+from common import median_time  # noqa: E402
+
 SIZES = (4, 8, 16, 32, 64, 128)
 
 
-def median_time(fn, repeat=15):
-    number = 1
-    while timeit.timeit(fn, number=number) < 0.1:
-        number *= 2
-    return statistics.median(timeit.repeat(fn, number=number, repeat=repeat)) / number
 
 
 def rust_times():

@@ -125,6 +125,64 @@ impl Sq {
     }
 }
 
+/// Completes an orthogonal similarity computed on the diagonal window `lo..hi` of `t`
+/// (already written back): `t[rows_from..lo, w] ← t[rows_from..lo, w]·W`,
+/// `t[w, hi..cols_to] ← Wᵀ·t[w, hi..cols_to]`, and `q[:, w] ← q[:, w]·W` unless q is 0×0.
+/// Used by the blocked reordering and by aggressive early deflation (matrix multiplies).
+pub(crate) fn apply_window_similarity(
+    t: &mut Sq,
+    q: &mut Sq,
+    w: &Sq,
+    lo: usize,
+    hi: usize,
+    rows_from: usize,
+    cols_to: usize,
+) {
+    use faer::linalg::matmul::matmul;
+    use faer::reborrow::ReborrowMut;
+    use faer::{Accum, Par};
+    let k = hi - lo;
+    let wm = w.as_ref();
+    let above = t
+        .as_ref()
+        .submatrix(rows_from, lo, lo - rows_from, k)
+        .to_owned();
+    let right = t.as_ref().submatrix(lo, hi, k, cols_to - hi).to_owned();
+    let mut tm = t.as_mut();
+    if lo > rows_from {
+        matmul(
+            tm.rb_mut().submatrix_mut(rows_from, lo, lo - rows_from, k),
+            Accum::Replace,
+            above.as_ref(),
+            wm,
+            1.0,
+            Par::Seq,
+        );
+    }
+    if hi < cols_to {
+        matmul(
+            tm.rb_mut().submatrix_mut(lo, hi, k, cols_to - hi),
+            Accum::Replace,
+            wm.transpose(),
+            right.as_ref(),
+            1.0,
+            Par::Seq,
+        );
+    }
+    if q.n > 0 {
+        let n = q.n;
+        let cols = q.as_ref().submatrix(0, lo, n, k).to_owned();
+        matmul(
+            q.as_mut().submatrix_mut(0, lo, n, k),
+            Accum::Replace,
+            cols.as_ref(),
+            wm,
+            1.0,
+            Par::Seq,
+        );
+    }
+}
+
 /// Sign transfer as Fortran's SIGN(a, b): |a| with the sign of b (b = ±0 counts as +).
 #[inline(always)]
 pub(crate) fn sign(a: f64, b: f64) -> f64 {

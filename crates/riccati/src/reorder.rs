@@ -8,7 +8,7 @@
 //! strong test (the swap reconstructs the original block) pass at `10·ε·‖D‖_max`. A rejected
 //! swap is an [`Error::SwapRejected`], never a silent loss of accuracy.
 
-use crate::kernels::{lanv2, larfg, lartg, Sq};
+use crate::kernels::{apply_window_similarity, lanv2, larfg, lartg, Sq};
 use crate::schur::{blocks_of, Schur};
 use crate::{Error, Result};
 use faer::c64;
@@ -142,9 +142,6 @@ pub(crate) fn reorder_sq(t: &mut Sq, q: &mut Sq, select: &[bool]) -> Result<usiz
 /// swaps in a small orthogonal W, then applies W to the off-window parts of T and to Q:
 /// `T[..lo, w] ← T[..lo, w]·W`, `T[w, hi..] ← Wᵀ·T[w, hi..]`, `Q[:, w] ← Q[:, w]·W`.
 fn reorder_window(t: &mut Sq, q: &mut Sq, lo: usize, hi: usize, select: &[bool]) -> Result<()> {
-    use faer::linalg::matmul::matmul;
-    use faer::reborrow::ReborrowMut;
-    use faer::{Accum, Mat, Par};
     let n = t.n;
     let w = hi - lo;
     let mut tw = Sq::zeros(w);
@@ -175,43 +172,7 @@ fn reorder_window(t: &mut Sq, q: &mut Sq, lo: usize, hi: usize, select: &[bool])
             t.set(lo + i, lo + j, tw.get(i, j));
         }
     }
-    let wm = ww.as_ref();
-    {
-        let tm = t.as_ref();
-        let above = tm.submatrix(0, lo, lo, w).to_owned();
-        let right = tm.submatrix(lo, hi, w, n - hi).to_owned();
-        let mut tmut = t.as_mut();
-        if lo > 0 {
-            matmul(
-                tmut.rb_mut().submatrix_mut(0, lo, lo, w),
-                Accum::Replace,
-                above.as_ref(),
-                wm,
-                1.0,
-                Par::Seq,
-            );
-        }
-        if hi < n {
-            matmul(
-                tmut.rb_mut().submatrix_mut(lo, hi, w, n - hi),
-                Accum::Replace,
-                wm.transpose(),
-                right.as_ref(),
-                1.0,
-                Par::Seq,
-            );
-        }
-    }
-    let qcols: Mat<f64> = q.as_ref().submatrix(0, lo, n, w).to_owned();
-    let mut qm = q.as_mut();
-    matmul(
-        qm.rb_mut().submatrix_mut(0, lo, n, w),
-        Accum::Replace,
-        qcols.as_ref(),
-        wm,
-        1.0,
-        Par::Seq,
-    );
+    apply_window_similarity(t, q, &ww, lo, hi, 0, n);
     Ok(())
 }
 

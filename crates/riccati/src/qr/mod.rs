@@ -15,7 +15,7 @@
 
 mod francis;
 
-use crate::kernels::{lanv2, larfg, Sq};
+use crate::kernels::{apply_window_similarity, lanv2, larfg, Sq};
 use crate::reorder::move_up;
 pub(crate) use francis::lahqr;
 use francis::sweep;
@@ -366,56 +366,12 @@ fn bottom_shifts(h: &Sq, kbot: usize) -> Vec<(f64, f64)> {
 }
 
 /// `H[..kwtop, w] ← H[..kwtop, w]·V`, `H[w, kbot..] ← Vᵀ·H[w, kbot..]`, `Z[:, w] ← Z[:, w]·V`
-/// for the window w = kwtop..kbot (matrix multiplies through faer).
-///
-/// For eigenvalues only (0×0 Z) the update is confined to the active block starting at
-/// `ktop`: the rows `ktop..kwtop` above the window; nothing right of it.
+/// for the window w = kwtop..kbot. For eigenvalues only (0×0 Z) the update is confined to
+/// the active block starting at `ktop`: the rows `ktop..kwtop` above the window, nothing
+/// right of it.
 fn apply_window(h: &mut Sq, z: &mut Sq, v: &Sq, kwtop: usize, kbot: usize, n: usize, ktop: usize) {
-    use faer::linalg::matmul::matmul;
-    use faer::reborrow::ReborrowMut;
-    use faer::{Accum, Par};
-    let jw = kbot - kwtop;
-    let vm = v.as_ref();
     let (r0, cend) = if z.n > 0 { (0, n) } else { (ktop, kbot) };
-    {
-        let hm = h.as_ref();
-        let above = hm.submatrix(r0, kwtop, kwtop - r0, jw).to_owned();
-        let right = hm.submatrix(kwtop, kbot, jw, cend - kbot).to_owned();
-        let mut hmut = h.as_mut();
-        if kwtop > r0 {
-            matmul(
-                hmut.rb_mut().submatrix_mut(r0, kwtop, kwtop - r0, jw),
-                Accum::Replace,
-                above.as_ref(),
-                vm,
-                1.0,
-                Par::Seq,
-            );
-        }
-        if kbot < cend {
-            matmul(
-                hmut.rb_mut().submatrix_mut(kwtop, kbot, jw, cend - kbot),
-                Accum::Replace,
-                vm.transpose(),
-                right.as_ref(),
-                1.0,
-                Par::Seq,
-            );
-        }
-    }
-    if z.n == 0 {
-        return; // eigenvalues only: no Schur vectors to update
-    }
-    let zcols = z.as_ref().submatrix(0, kwtop, n, jw).to_owned();
-    let mut zm = z.as_mut();
-    matmul(
-        zm.rb_mut().submatrix_mut(0, kwtop, n, jw),
-        Accum::Replace,
-        zcols.as_ref(),
-        vm,
-        1.0,
-        Par::Seq,
-    );
+    apply_window_similarity(h, z, v, kwtop, kbot, r0, cend);
 }
 
 /// Rows `r0..r0+len(u)` over `cols`: `M ← (I − τ·u·uᵀ)·M`.
