@@ -147,7 +147,8 @@ pub fn sigma(sys: &StateSpace, omega: &[f64]) -> Result<Vec<Vec<f64>>> {
         .collect()
 }
 
-/// Singular values of a complex matrix, largest first.
+/// Singular values of a complex matrix, largest first. The matrix is scaled by its largest
+/// entry first: faer's complex SVD loses all accuracy on entries near 1e-200 (underflow).
 pub(crate) fn singular_values(g: &Mat<c64>) -> Result<Vec<f64>> {
     if g.nrows() == 1 && g.ncols() == 1 {
         return Ok(vec![g[(0, 0)].norm()]);
@@ -155,12 +156,71 @@ pub(crate) fn singular_values(g: &Mat<c64>) -> Result<Vec<f64>> {
     if g.nrows() == 0 || g.ncols() == 0 {
         return Ok(Vec::new());
     }
-    let mut sv = g.singular_values().map_err(|_| Error::NoConvergence {
+    let scale = (0..g.ncols())
+        .flat_map(|j| (0..g.nrows()).map(move |i| (i, j)))
+        .fold(0.0f64, |a, (i, j)| {
+            a.max(g[(i, j)].re.abs()).max(g[(i, j)].im.abs())
+        });
+    if scale == 0.0 {
+        return Ok(vec![0.0; g.nrows().min(g.ncols())]);
+    }
+    let gs = Mat::from_fn(g.nrows(), g.ncols(), |i, j| g[(i, j)] / scale);
+    let mut sv = gs.singular_values().map_err(|_| Error::NoConvergence {
         what: "complex SVD of G(jω)",
         iterations: 0,
     })?;
     sv.sort_by(|a, b| b.total_cmp(a));
-    Ok(sv)
+    Ok(sv.into_iter().map(|s| s * scale).collect())
+}
+
+/// The largest singular value of a complex matrix: the vector 2-norm for a row or column,
+/// `sqrt((‖G‖²_F + sqrt(‖G‖⁴_F − 4|det G|²))/2)` for 2×2, the SVD otherwise. The H∞
+/// norm evaluates it hundreds of times per call, and faer's SVD costs microseconds even
+/// for 2×2.
+pub(crate) fn sigma_max(g: &Mat<c64>) -> Result<f64> {
+    let (p, m) = (g.nrows(), g.ncols());
+    if p == 0 || m == 0 {
+        return Ok(0.0);
+    }
+    if p == 1 || m == 1 {
+        let mut scale = 0.0f64;
+        for j in 0..m {
+            for i in 0..p {
+                scale = scale.max(g[(i, j)].re.abs()).max(g[(i, j)].im.abs());
+            }
+        }
+        if scale == 0.0 {
+            return Ok(0.0);
+        }
+        let mut sum = 0.0;
+        for j in 0..m {
+            for i in 0..p {
+                let v = g[(i, j)] / scale;
+                sum += v.re * v.re + v.im * v.im;
+            }
+        }
+        return Ok(scale * sum.sqrt());
+    }
+    if p == 2 && m == 2 {
+        let scale = (0..2)
+            .flat_map(|i| (0..2).map(move |j| (i, j)))
+            .fold(0.0f64, |a, (i, j)| a.max(g[(i, j)].norm()));
+        if scale == 0.0 {
+            return Ok(0.0);
+        }
+        let (a, b, c, d) = (
+            g[(0, 0)] / scale,
+            g[(0, 1)] / scale,
+            g[(1, 0)] / scale,
+            g[(1, 1)] / scale,
+        );
+        let f2 = a.norm_sqr() + b.norm_sqr() + c.norm_sqr() + d.norm_sqr();
+        let det = (a * d - b * c).norm();
+        // λ_max of GᴴG; the larger root is computed without cancellation.
+        let disc = ((f2 - 2.0 * det) * (f2 + 2.0 * det)).max(0.0).sqrt();
+        return Ok(scale * (0.5 * (f2 + disc)).sqrt());
+    }
+    Ok(singular_values(g)?.first().copied().unwrap_or(0.0))
 }
 
 /// Bode data of one channel: magnitude, magnitude in dB and phase in degrees, unwrapped
@@ -255,4 +315,38 @@ pub fn freq_grid(sys: &StateSpace, per_decade: usize) -> Result<Vec<f64>> {
     };
     let decades = (hi - lo).max(1.0) as usize;
     Ok(logspace(lo, hi, decades * per_decade.max(1) + 1))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sigma_max_fast_paths_match_the_svd() {
+        let mut state = 17u64;
+        let mut next = move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 11) as f64) / ((1u64 << 53) as f64) - 0.5
+        };
+        for &(p, m) in &[(1usize, 1usize), (1, 3), (4, 1), (2, 2), (3, 3)] {
+            let g1 = Mat::from_fn(p, m, |_, _| c64::new(next(), next()));
+            let want1 = singular_values(&g1).unwrap()[0];
+            for scale in [1.0, 1e-200, 1e200] {
+                // Reference from the unit-scale SVD (exact power-of-ten scaling aside).
+                let g = Mat::from_fn(p, m, |i, j| g1[(i, j)] * scale);
+                let want = want1 * scale;
+                let got = sigma_max(&g).unwrap();
+                assert!(
+                    (got - want).abs() <= 1e-14 * want,
+                    "{p}×{m} scale {scale}: {got} vs {want}"
+                );
+            }
+        }
+        // Rank-one 2×2 (det = 0) and the zero matrix.
+        let g = Mat::from_fn(2, 2, |i, j| c64::new((i + 1) as f64 * (j + 1) as f64, 0.0));
+        assert!((sigma_max(&g).unwrap() - 5.0).abs() < 1e-14);
+        assert_eq!(sigma_max(&Mat::<c64>::zeros(2, 2)).unwrap(), 0.0);
+    }
 }

@@ -1,6 +1,6 @@
 //! System norms: H∞ (Bruinsma–Steinbuch) and H2 (controllability Gramian).
 
-use crate::freq::{singular_values, FreqEvaluator};
+use crate::freq::{sigma_max, singular_values, FreqEvaluator};
 use crate::{analysis, Error, Result, StateSpace};
 use faer::linalg::solvers::Solve;
 use faer::{c64, Mat};
@@ -108,12 +108,7 @@ pub fn hinf_norm_with(sys: &StateSpace, opts: &HinfOptions) -> Result<HinfNorm> 
         });
     }
     let ev = FreqEvaluator::new(sys)?;
-    let smax = |w: f64| -> Result<f64> {
-        Ok(singular_values(&ev.eval(w)?)?
-            .first()
-            .copied()
-            .unwrap_or(0.0))
-    };
+    let smax = |w: f64| -> Result<f64> { sigma_max(&ev.eval(w)?) };
 
     // Initial lower bound: ω = 0, ∞, and the natural frequencies of the (at most 8) most
     // lightly damped poles — the likely peaks (Bruinsma & Steinbuch use the single most

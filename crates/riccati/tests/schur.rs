@@ -313,7 +313,7 @@ fn reorder_selecting_half_a_pair_moves_the_pair() {
 
 #[test]
 fn eigenvalues_only_match_the_schur_form() {
-    for &n in &[1usize, 2, 7, 40, 90, 160] {
+    for &n in &[1usize, 2, 7, 40, 90, 160, 300] {
         let a = Rng::new(77 + n as u64).mat(n, n);
         let with_vectors = schur(a.as_ref()).unwrap().eigenvalues();
         let only = riccati::eigenvalues(a.as_ref()).unwrap();

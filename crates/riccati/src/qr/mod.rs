@@ -20,8 +20,14 @@ use crate::reorder::move_up;
 pub(crate) use francis::lahqr;
 use francis::sweep;
 
-/// Below this order AED does not pay (LAPACK's NMIN = 75).
+/// Below this order AED does not pay when the Schur vectors are accumulated (LAPACK's
+/// NMIN = 75).
 pub(crate) const NMIN: usize = 75;
+/// For eigenvalues only (updates confined to the active block) the plain double-shift
+/// iteration stays faster up to this order here: 2.05 ms against 2.36 ms with AED on the
+/// 128×128 Hamiltonians of `hinf_norm` at n = 64, equal at 256. (LAPACK's AED pairs with
+/// multishift sweeps, which this implementation does not have.)
+pub(crate) const NMIN_EIGENVALUES: usize = 256;
 /// AED deflating more than this percentage of the window skips the sweep (LAPACK NIBBLE).
 const NIBBLE: usize = 14;
 const KEXSH: usize = 10;
@@ -33,7 +39,8 @@ type QrResult = core::result::Result<(), (usize, usize)>;
 /// Schur form of the Hessenberg `h`, accumulating into `z`.
 pub(crate) fn hqr(h: &mut Sq, z: &mut Sq) -> QrResult {
     let n = h.n;
-    if n < NMIN {
+    let nmin = if z.n > 0 { NMIN } else { NMIN_EIGENVALUES };
+    if n < nmin {
         return if n == 0 {
             Ok(())
         } else {
