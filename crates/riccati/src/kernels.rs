@@ -18,7 +18,7 @@ pub(crate) struct Sq {
 /// not a multiple of 64 doubles.
 pub(crate) fn padded_ld(n: usize) -> usize {
     let ld = n.div_ceil(8) * 8;
-    if ld >= 64 && ld % 64 == 0 {
+    if ld >= 64 && ld.is_multiple_of(64) {
         ld + 8
     } else {
         ld.max(1)

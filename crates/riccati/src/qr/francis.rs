@@ -57,13 +57,13 @@ pub(crate) fn lahqr(h: &mut Sq, z: &mut Sq, ilo: usize, ihi: usize) -> QrResult 
 
             // Shifts.
             let (h11, h12, h21, h22);
-            if kdefl % (2 * KEXSH) == 0 {
+            if kdefl.is_multiple_of(2 * KEXSH) {
                 let s = h.d[i + (i - 1) * ld].abs() + h.d[(i - 1) + (i - 2) * ld].abs();
                 h11 = DAT1 * s + h.d[i + i * ld];
                 h12 = DAT2 * s;
                 h21 = s;
                 h22 = h11;
-            } else if kdefl % KEXSH == 0 {
+            } else if kdefl.is_multiple_of(KEXSH) {
                 let s = h.d[(l + 1) + l * ld].abs() + h.d[(l + 2) + (l + 1) * ld].abs();
                 h11 = DAT1 * s + h.d[l + l * ld];
                 h12 = DAT2 * s;

@@ -127,7 +127,7 @@ fn aed_qr(h: &mut Sq, z: &mut Sq) -> QrResult {
         if kbot - ktop < 2 {
             continue;
         }
-        if ndfl % 6 == 0 || shifts.is_empty() {
+        if ndfl.is_multiple_of(6) || shifts.is_empty() {
             // Exceptional shifts (dlaqr0's): built from the bottom subdiagonals.
             let i = kbot - 1;
             let s = h.get(i, i - 1).abs() + h.get(i - 1, i - 2).abs();
