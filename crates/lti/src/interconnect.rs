@@ -300,20 +300,30 @@ pub fn lft_upper(p: &StateSpace, delta: &StateSpace) -> Result<StateSpace> {
 }
 
 impl StateSpace {
-    /// `−G`.
+    /// `−G` (exact: negation cannot overflow).
     pub fn neg(&self) -> StateSpace {
         self.scale(-1.0)
+            .expect("negating finite entries keeps them finite")
     }
 
     /// `c·G`.
-    pub fn scale(&self, c: f64) -> StateSpace {
+    ///
+    /// # Errors
+    /// [`Error::InvalidArgument`] for a non-finite c, [`Error::NonFinite`] if the scaled
+    /// C or D overflows.
+    pub fn scale(&self, c: f64) -> Result<StateSpace> {
+        if !c.is_finite() {
+            return Err(Error::InvalidArgument {
+                name: "c",
+                reason: format!("the gain must be finite, got {c}"),
+            });
+        }
         StateSpace::new(
             self.a().clone(),
             self.b().clone(),
             self.c() * faer::Scale(c),
             self.d() * faer::Scale(c),
         )
-        .expect("scaled valid model")
     }
 
     /// `G⁻¹` for square G with invertible D: `(A − BD⁻¹C, BD⁻¹, −D⁻¹C, D⁻¹)`.

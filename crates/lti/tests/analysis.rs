@@ -369,3 +369,14 @@ fn mimo_zeros_match_slicot_ab08nd() {
         }
     }
 }
+
+#[test]
+fn scaling_overflow_is_an_error_not_a_panic() {
+    let g = tf(&[1e300], &[1.0, 1.0]).unwrap().to_ss().unwrap();
+    assert!(matches!(g.scale(1e10), Err(Error::NonFinite { .. })));
+    assert!(matches!(
+        g.scale(f64::NAN),
+        Err(Error::InvalidArgument { .. })
+    ));
+    assert_eq!(g.neg().c()[(0, 0)], -g.c()[(0, 0)]);
+}
