@@ -114,22 +114,26 @@ pub fn hinf_norm_with(sys: &StateSpace, opts: &HinfOptions) -> Result<HinfNorm> 
     // lightly damped poles — the likely peaks (Bruinsma & Steinbuch use the single most
     // resonant one). The level-set iteration finds the global peak from any start; a good
     // start saves iterations.
-    let (mut gamma_lb, mut peak) = (sigma_d, f64::INFINITY);
-    let mut candidates = vec![0.0];
+    // Each candidate carries the half-width of the bracket its peak is searched in (±25 %;
+    // a bracket of a few |Re λ| around a resonance was tried and missed peaks shaped by
+    // neighbouring modes, costing an extra eigenvalue problem at n = 32 and 64).
+    let (mut gamma_lb, mut peak, mut halfwidth) = (sigma_d, f64::INFINITY, 0.0);
+    let mut candidates = vec![(0.0, 0.0)];
     let mut resonant: Vec<c64> = poles.iter().copied().filter(|pl| pl.im > 0.0).collect();
     resonant.sort_by(|x, y| (y.im / -y.re).total_cmp(&(x.im / -x.re)));
     for pl in resonant.iter().take(8) {
-        candidates.push(pl.norm());
-        candidates.push(pl.im);
+        candidates.push((pl.norm(), 0.25 * pl.norm()));
+        candidates.push((pl.im, 0.25 * pl.im));
     }
     if let Some(slow) = poles.iter().map(|p| p.norm()).min_by(f64::total_cmp) {
-        candidates.push(slow);
+        candidates.push((slow, 0.25 * slow));
     }
-    for w in candidates {
+    for (w, hw) in candidates {
         let s = smax(w)?;
         if s > gamma_lb {
             gamma_lb = s;
             peak = w;
+            halfwidth = hw;
         }
     }
     if gamma_lb == 0.0 {
@@ -138,6 +142,22 @@ pub fn hinf_norm_with(sys: &StateSpace, opts: &HinfOptions) -> Result<HinfNorm> 
             peak_frequency: 0.0,
             iterations: 0,
         });
+    }
+    // Climb the best candidate's peak before the first eigenvalue problem: when it is the
+    // global one, that problem already finds the level set empty and the iteration ends
+    // after one O(n³) step instead of two (60 steps shrink the bracket by 0.618⁶⁰ ≈ 3e-13).
+    if peak.is_finite() && peak > 0.0 && halfwidth > 0.0 {
+        let (w, s) = golden_max(
+            &smax,
+            peak - halfwidth,
+            peak + halfwidth,
+            (peak, gamma_lb),
+            60,
+        )?;
+        if s > gamma_lb {
+            gamma_lb = s;
+            peak = w;
+        }
     }
     let (a, b, c) = (sys.a(), sys.b(), sys.c());
     for iter in 1..=opts.max_iter {
@@ -178,7 +198,7 @@ pub fn hinf_norm_with(sys: &StateSpace, opts: &HinfOptions) -> Result<HinfNorm> 
             if s_mid <= gamma_lb {
                 break;
             }
-            let (w, s) = golden_max(&smax, lo, hi, (w_mid, s_mid))?;
+            let (w, s) = golden_max(&smax, lo, hi, (w_mid, s_mid), 32)?;
             if s > gamma_lb {
                 gamma_lb = s;
                 peak = w;
@@ -204,15 +224,16 @@ pub fn hinf_norm_with(sys: &StateSpace, opts: &HinfOptions) -> Result<HinfNorm> 
 /// Intervals refined by golden-section search per level-set iteration.
 const REFINED_INTERVALS: usize = 1;
 
-/// Golden-section search for a maximum of σ_max on [lo, hi], starting from the midpoint
-/// value `start`: 32 steps shrink the interval by 0.618³² ≈ 2e-7, and σ_max is quadratic
-/// at its peak, so the value is then within ~1e-13 relative of the local maximum (the
-/// frequency only to ~1e-7). Returns the best (ω, σ_max).
+/// Golden-section search for a maximum of σ_max on [lo, hi] in at most `steps` steps,
+/// keeping `start` if nothing beats it. Inside a level-set interval 32 steps shrink it by
+/// 0.618³² ≈ 2e-7, and σ_max is quadratic at its peak, so the value is then within ~1e-13
+/// relative of the local maximum (the frequency only to ~1e-7). Returns the best (ω, σ_max).
 fn golden_max(
     smax: &impl Fn(f64) -> Result<f64>,
     mut lo: f64,
     mut hi: f64,
     start: (f64, f64),
+    steps: usize,
 ) -> Result<(f64, f64)> {
     let mut best = start;
     if hi <= lo {
@@ -221,7 +242,7 @@ fn golden_max(
     let r = 0.5 * (5f64.sqrt() - 1.0);
     let (mut x1, mut x2) = (hi - r * (hi - lo), lo + r * (hi - lo));
     let (mut f1, mut f2) = (smax(x1)?, smax(x2)?);
-    for _ in 0..32 {
+    for _ in 0..steps {
         if hi - lo <= 1e-12 * hi {
             break;
         }
