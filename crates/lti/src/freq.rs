@@ -13,6 +13,8 @@ use faer::{c64, Mat};
 #[derive(Clone, Debug)]
 pub struct FreqEvaluator {
     h: Mat<f64>,
+    /// H by rows (row-major), for the elimination's contiguous row operations.
+    h_rows: Vec<f64>,
     qb: Mat<f64>,
     cq: Mat<f64>,
     d: Mat<f64>,
@@ -25,12 +27,19 @@ impl FreqEvaluator {
     /// [`Error::Matrix`] if the reduction fails (it does not for finite input).
     pub fn new(sys: &StateSpace) -> Result<Self> {
         let hq = riccati::hessenberg(sys.a().as_ref())?;
+        let n = hq.h.nrows();
         Ok(Self {
+            h_rows: (0..n * n).map(|k| hq.h[(k / n, k % n)]).collect(),
             qb: hq.q.transpose() * sys.b(),
             cq: sys.c() * &hq.q,
             h: hq.h,
             d: sys.d().clone(),
         })
+    }
+
+    /// The upper Hessenberg form H of A (A = Q·H·Qᵀ): its eigenvalues are the poles.
+    pub(crate) fn hessenberg(&self) -> &Mat<f64> {
+        &self.h
     }
 
     /// `G(jω)` (p×m).
@@ -55,18 +64,22 @@ impl FreqEvaluator {
         }
         let n = self.h.nrows();
         let (m, p) = (self.qb.ncols(), self.cq.nrows());
-        // M = sI − H (upper Hessenberg), column-major, and the right-hand sides X = QᵀB.
-        let mut mm = vec![c64::new(0.0, 0.0); n * n];
-        for j in 0..n {
-            for i in 0..(j + 2).min(n) {
-                mm[i + j * n] = c64::new(-self.h[(i, j)], 0.0);
+        // M = sI − H (upper Hessenberg) stored by rows, so that the row operations of the
+        // elimination and the dot products of the back substitution run over contiguous
+        // memory; the right-hand sides X = QᵀB by rows too.
+        let zero = c64::new(0.0, 0.0);
+        let mut mm = vec![zero; n * n];
+        for i in 0..n {
+            let row = &mut mm[i * n..(i + 1) * n];
+            for j in i.saturating_sub(1)..n {
+                row[j] = c64::new(-self.h_rows[i * n + j], 0.0);
             }
-            mm[j + j * n] += s;
+            row[i] += s;
         }
-        let mut x = vec![c64::new(0.0, 0.0); n * m];
-        for j in 0..m {
-            for i in 0..n {
-                x[i + j * n] = c64::new(self.qb[(i, j)], 0.0);
+        let mut x = vec![zero; n * m];
+        for i in 0..n {
+            for j in 0..m {
+                x[i * m + j] = c64::new(self.qb[(i, j)], 0.0);
             }
         }
         // |re| + |im| (LAPACK's cabs1) for pivoting: no square roots in the hot loop.
@@ -76,46 +89,46 @@ impl FreqEvaluator {
             .fold(0.0f64, |a, v| a.max(cabs1(*v)))
             .max(f64::MIN_POSITIVE);
         for k in 0..n.saturating_sub(1) {
-            if cabs1(mm[(k + 1) + k * n]) > cabs1(mm[k + k * n]) {
-                for j in k..n {
-                    mm.swap(k + j * n, (k + 1) + j * n);
-                }
+            let (upper, lower) = mm.split_at_mut((k + 1) * n);
+            let (rk, rk1) = (&mut upper[k * n..], &mut lower[..n]);
+            if cabs1(rk1[k]) > cabs1(rk[k]) {
+                rk[k..].swap_with_slice(&mut rk1[k..]);
                 for j in 0..m {
-                    x.swap(k + j * n, (k + 1) + j * n);
+                    x.swap(k * m + j, (k + 1) * m + j);
                 }
             }
-            let piv = mm[k + k * n];
+            let piv = rk[k];
             if cabs1(piv) <= f64::EPSILON * scale {
                 return Err(Error::PoleAtFrequency { omega });
             }
-            let l = mm[(k + 1) + k * n] / piv;
-            if l != c64::new(0.0, 0.0) {
-                for j in k + 1..n {
-                    let v = mm[k + j * n];
-                    mm[(k + 1) + j * n] -= l * v;
+            let l = rk1[k] / piv;
+            if l != zero {
+                for (t, v) in rk1[k + 1..].iter_mut().zip(&rk[k + 1..]) {
+                    *t -= l * *v;
                 }
                 for j in 0..m {
-                    let v = x[k + j * n];
-                    x[(k + 1) + j * n] -= l * v;
+                    let v = x[k * m + j];
+                    x[(k + 1) * m + j] -= l * v;
                 }
             }
         }
-        if n > 0 && cabs1(mm[(n - 1) + (n - 1) * n]) <= f64::EPSILON * scale {
+        if n > 0 && cabs1(mm[(n - 1) * n + (n - 1)]) <= f64::EPSILON * scale {
             return Err(Error::PoleAtFrequency { omega });
         }
-        for j in 0..m {
-            for i in (0..n).rev() {
-                let mut v = x[i + j * n];
+        for i in (0..n).rev() {
+            let row = &mm[i * n..(i + 1) * n];
+            for j in 0..m {
+                let mut v = x[i * m + j];
                 for k in i + 1..n {
-                    v -= mm[i + k * n] * x[k + j * n];
+                    v -= row[k] * x[k * m + j];
                 }
-                x[i + j * n] = v / mm[i + i * n];
+                x[i * m + j] = v / row[i];
             }
         }
         Ok(Mat::from_fn(p, m, |i, j| {
             let mut v = c64::new(self.d[(i, j)], 0.0);
             for k in 0..n {
-                v += self.cq[(i, k)] * x[k + j * n];
+                v += self.cq[(i, k)] * x[k * m + j];
             }
             v
         }))

@@ -63,7 +63,7 @@ pub fn hinf_norm(sys: &StateSpace) -> Result<HinfNorm> {
 /// Starting from the largest σ_max at ω = 0, at the poles' natural frequencies and at
 /// infinity, each step takes γ = (1 + 2·tol)·γ_lb, finds the imaginary eigenvalues ωᵢ of
 /// H(γ) and moves γ_lb to the largest σ_max at the midpoints of consecutive ωᵢ, refined by a
-/// golden-section search inside the best intervals; with no imaginary eigenvalue, γ_lb is
+/// local maximisation (Brent) inside the best intervals; with no imaginary eigenvalue, γ_lb is
 /// within the tolerance. Quadratically convergent, usually two eigenvalue problems.
 ///
 /// Convention: the H∞ norm is defined here for stable systems only; an unstable model (any
@@ -82,7 +82,10 @@ pub fn hinf_norm_with(sys: &StateSpace, opts: &HinfOptions) -> Result<HinfNorm> 
             ),
         });
     }
-    let poles = analysis::poles(sys)?;
+    // One Hessenberg reduction serves the poles (QR iteration on H without vectors) and
+    // every frequency evaluation.
+    let ev = FreqEvaluator::new(sys)?;
+    let poles = riccati::hessenberg_eigenvalues(ev.hessenberg().as_ref())?;
     if let Some(p) = poles
         .iter()
         .copied()
@@ -107,7 +110,6 @@ pub fn hinf_norm_with(sys: &StateSpace, opts: &HinfOptions) -> Result<HinfNorm> 
             iterations: 0,
         });
     }
-    let ev = FreqEvaluator::new(sys)?;
     let smax = |w: f64| -> Result<f64> { sigma_max(&ev.eval(w)?) };
 
     // Initial lower bound: ω = 0, ∞, and the natural frequencies of the (at most 8) most
@@ -147,12 +149,12 @@ pub fn hinf_norm_with(sys: &StateSpace, opts: &HinfOptions) -> Result<HinfNorm> 
     // global one, that problem already finds the level set empty and the iteration ends
     // after one O(n³) step instead of two (60 steps shrink the bracket by 0.618⁶⁰ ≈ 3e-13).
     if peak.is_finite() && peak > 0.0 && halfwidth > 0.0 {
-        let (w, s) = golden_max(
+        let (w, s) = brent_max(
             &smax,
             peak - halfwidth,
             peak + halfwidth,
             (peak, gamma_lb),
-            60,
+            MAX_EVALS,
         )?;
         if s > gamma_lb {
             gamma_lb = s;
@@ -162,8 +164,8 @@ pub fn hinf_norm_with(sys: &StateSpace, opts: &HinfOptions) -> Result<HinfNorm> 
     let (a, b, c) = (sys.a(), sys.b(), sys.c());
     for iter in 1..=opts.max_iter {
         let gamma = (1.0 + 2.0 * opts.tol) * gamma_lb;
-        let h = hamiltonian(a, b, c, d, gamma);
-        let mut omegas: Vec<f64> = riccati::eigenvalues(h.as_ref())?
+        let (a11, g, q) = hamiltonian_blocks(a, b, c, d, gamma);
+        let mut omegas: Vec<f64> = hamiltonian_eigenvalues(&a11, &g, &q)?
             .into_iter()
             .filter(|l| l.re.abs() <= opts.imag_tol * l.norm().max(1.0) && l.im >= 0.0)
             .map(|l| l.im)
@@ -177,14 +179,14 @@ pub fn hinf_norm_with(sys: &StateSpace, opts: &HinfOptions) -> Result<HinfNorm> 
         }
         omegas.sort_by(f64::total_cmp);
         omegas.dedup();
-        let mut improved = false;
+        let previous = gamma_lb;
         // A single crossing frequency: it is itself a candidate.
         let intervals: Vec<(f64, f64)> = if omegas.len() == 1 {
             vec![(omegas[0], omegas[0])]
         } else {
             omegas.windows(2).map(|w| (w[0], w[1])).collect()
         };
-        // σ_max at each midpoint (Bruinsma–Steinbuch), then a golden-section search inside
+        // σ_max at each midpoint (Bruinsma–Steinbuch), then a local maximisation (Brent) inside
         // the best intervals: frequency evaluations cost O(n²) against the O(n³) of a
         // Hamiltonian eigenvalue problem, and landing on the local peak usually leaves the
         // next level set empty, so the iteration ends one eigenvalue problem sooner.
@@ -198,16 +200,18 @@ pub fn hinf_norm_with(sys: &StateSpace, opts: &HinfOptions) -> Result<HinfNorm> 
             if s_mid <= gamma_lb {
                 break;
             }
-            let (w, s) = golden_max(&smax, lo, hi, (w_mid, s_mid), 32)?;
+            let (w, s) = brent_max(&smax, lo, hi, (w_mid, s_mid), MAX_EVALS)?;
             if s > gamma_lb {
                 gamma_lb = s;
                 peak = w;
-                improved = true;
             }
         }
-        if !improved {
-            // The imaginary eigenvalues are rounding artefacts of a level within the
-            // tolerance of the peak: γ_lb is converged.
+        // A genuine level-set interval at (1 + 2·tol)·γ_lb holds a peak above that level.
+        // Nothing above (1 + tol)·γ_lb means the imaginary eigenvalues are rounding
+        // artefacts of a level within the tolerance of the peak (near a sharp resonance
+        // σ_max itself is only accurate to κ(jωI − A)·ε, and such noise must not buy
+        // another eigenvalue problem): γ_lb is converged.
+        if gamma_lb <= (1.0 + opts.tol) * previous {
             return Ok(HinfNorm {
                 norm: gamma_lb,
                 peak_frequency: peak,
@@ -221,56 +225,116 @@ pub fn hinf_norm_with(sys: &StateSpace, opts: &HinfOptions) -> Result<HinfNorm> 
     })
 }
 
-/// Intervals refined by golden-section search per level-set iteration.
+/// Intervals refined by a local maximisation per level-set iteration.
 const REFINED_INTERVALS: usize = 1;
 
-/// Golden-section search for a maximum of σ_max on [lo, hi] in at most `steps` steps,
-/// keeping `start` if nothing beats it. Inside a level-set interval 32 steps shrink it by
-/// 0.618³² ≈ 2e-7, and σ_max is quadratic at its peak, so the value is then within ~1e-13
-/// relative of the local maximum (the frequency only to ~1e-7). Returns the best (ω, σ_max).
-fn golden_max(
+/// Evaluation bound of one local maximisation ([`brent_max`] needs 10–20 on a smooth
+/// peak; golden section alone would reach XTOL in about 40).
+const MAX_EVALS: usize = 60;
+
+/// A local maximum of σ_max on [lo, hi] by Brent's method (golden section with parabolic
+/// interpolation; Brent, "Algorithms for Minimization without Derivatives", 1973, ch. 5),
+/// started from `start` = (ω, σ_max(ω)) and keeping it if nothing beats it. σ_max is smooth
+/// and quadratic at a simple peak, so the parabolic steps converge superlinearly: a dozen
+/// evaluations reach a frequency within `XTOL` relative, and the value within ~1e-15
+/// relative, where golden section alone needed 60. Where singular values cross (a kink)
+/// it falls back to golden-section steps. At most `max_evals` evaluations.
+fn brent_max(
     smax: &impl Fn(f64) -> Result<f64>,
     mut lo: f64,
     mut hi: f64,
     start: (f64, f64),
-    steps: usize,
+    max_evals: usize,
 ) -> Result<(f64, f64)> {
-    let mut best = start;
-    if hi <= lo {
-        return Ok(best);
+    const XTOL: f64 = 1e-12;
+    let cgold = 0.5 * (3.0 - 5f64.sqrt());
+    if hi.partial_cmp(&lo) != Some(std::cmp::Ordering::Greater) {
+        return Ok(start);
     }
-    let r = 0.5 * (5f64.sqrt() - 1.0);
-    let (mut x1, mut x2) = (hi - r * (hi - lo), lo + r * (hi - lo));
-    let (mut f1, mut f2) = (smax(x1)?, smax(x2)?);
-    for _ in 0..steps {
-        if hi - lo <= 1e-12 * hi {
+    // Minimise f = −σ_max. x: best so far; w: second best; v: the previous w.
+    let (mut x, mut fx) = if start.0 > lo && start.0 < hi {
+        (start.0, -start.1)
+    } else {
+        let x = lo + cgold * (hi - lo);
+        (x, -smax(x)?)
+    };
+    let (mut w, mut fw, mut v, mut fv) = (x, fx, x, fx);
+    let (mut d, mut e) = (0.0f64, 0.0f64);
+    for _ in 0..max_evals {
+        let mid = 0.5 * (lo + hi);
+        let tol = XTOL * x.abs() + 1e-14 * (hi - lo) + f64::MIN_POSITIVE;
+        let tol2 = 2.0 * tol;
+        if (x - mid).abs() <= tol2 - 0.5 * (hi - lo) {
             break;
         }
-        if f1 >= f2 {
-            hi = x2;
-            x2 = x1;
-            f2 = f1;
-            x1 = hi - r * (hi - lo);
-            f1 = smax(x1)?;
+        let mut golden = true;
+        if e.abs() > tol {
+            // Parabola through (v, fv), (w, fw), (x, fx).
+            let r = (x - w) * (fx - fv);
+            let mut q = (x - v) * (fx - fw);
+            let mut p = (x - v) * q - (x - w) * r;
+            q = 2.0 * (q - r);
+            if q > 0.0 {
+                p = -p;
+            } else {
+                q = -q;
+            }
+            let e_prev = e;
+            e = d;
+            if p.abs() < (0.5 * q * e_prev).abs() && p > q * (lo - x) && p < q * (hi - x) {
+                d = p / q;
+                let u = x + d;
+                if u - lo < tol2 || hi - u < tol2 {
+                    d = if x < mid { tol } else { -tol };
+                }
+                golden = false;
+            }
+        }
+        if golden {
+            e = if x < mid { hi - x } else { lo - x };
+            d = cgold * e;
+        }
+        let u = if d.abs() >= tol {
+            x + d
+        } else if d > 0.0 {
+            x + tol
         } else {
-            lo = x1;
-            x1 = x2;
-            f1 = f2;
-            x2 = lo + r * (hi - lo);
-            f2 = smax(x2)?;
+            x - tol
+        };
+        let fu = -smax(u)?;
+        if fu <= fx {
+            if u < x {
+                hi = x;
+            } else {
+                lo = x;
+            }
+            (v, fv, w, fw, x, fx) = (w, fw, x, fx, u, fu);
+        } else {
+            if u < x {
+                lo = u;
+            } else {
+                hi = u;
+            }
+            if fu <= fw || w == x {
+                (v, fv, w, fw) = (w, fw, u, fu);
+            } else if fu <= fv || v == x || v == w {
+                (v, fv) = (u, fu);
+            }
         }
     }
-    for (x, f) in [(x1, f1), (x2, f2)] {
-        if f > best.1 {
-            best = (x, f);
-        }
-    }
-    Ok(best)
+    Ok(if -fx > start.1 { (x, -fx) } else { start })
 }
 
-/// The Hamiltonian H(γ) of [`hinf_norm_with`].
-fn hamiltonian(a: &Mat<f64>, b: &Mat<f64>, c: &Mat<f64>, d: &Mat<f64>, gamma: f64) -> Mat<f64> {
-    let (n, m, p) = (a.nrows(), b.ncols(), c.nrows());
+/// The blocks (A₁₁, G, Q) of the Hamiltonian `H(γ) = [A₁₁, G; Q, −A₁₁ᵀ]` of
+/// [`hinf_norm_with`], G and Q symmetrised.
+fn hamiltonian_blocks(
+    a: &Mat<f64>,
+    b: &Mat<f64>,
+    c: &Mat<f64>,
+    d: &Mat<f64>,
+    gamma: f64,
+) -> (Mat<f64>, Mat<f64>, Mat<f64>) {
+    let (m, p) = (b.ncols(), c.nrows());
     let g2 = gamma * gamma;
     let r = d.transpose() * d - Mat::<f64>::identity(m, m) * faer::Scale(g2);
     let s = d * d.transpose() - Mat::<f64>::identity(p, p) * faer::Scale(g2);
@@ -280,14 +344,34 @@ fn hamiltonian(a: &Mat<f64>, b: &Mat<f64>, c: &Mat<f64>, d: &Mat<f64>, gamma: f6
     let rinv_bt = rlu.solve(b.transpose());
     let sinv_c = slu.solve(c);
     let a11 = a - b * &rinv_dtc;
-    let h12 = (b * &rinv_bt) * faer::Scale(-gamma);
-    let h21 = (c.transpose() * &sinv_c) * faer::Scale(gamma);
-    Mat::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
+    let g = (b * &rinv_bt) * faer::Scale(-gamma);
+    let q = (c.transpose() * &sinv_c) * faer::Scale(gamma);
+    let sym =
+        |x: &Mat<f64>| Mat::from_fn(x.nrows(), x.ncols(), |i, j| 0.5 * (x[(i, j)] + x[(j, i)]));
+    (a11, sym(&g), sym(&q))
+}
+
+/// The eigenvalues of `H = [A₁₁, G; Q, −A₁₁ᵀ]`: Van Loan's square-reduced method (about
+/// a third of the work of the unstructured QR of order 2n), unless some eigenvalue is so
+/// small that its squared-method error (ε‖H‖²/|λ|) could exceed 1e-7·|λ| — then the
+/// unstructured QR iteration, whose error is ε‖H‖ for every eigenvalue.
+fn hamiltonian_eigenvalues(a11: &Mat<f64>, g: &Mat<f64>, q: &Mat<f64>) -> Result<Vec<c64>> {
+    let spec = riccati::hamiltonian_eigenvalues(a11.as_ref(), g.as_ref(), q.as_ref())?;
+    if spec
+        .eigenvalues
+        .iter()
+        .all(|l| l.norm_sqr() * 1e-7 > spec.squared_error)
+    {
+        return Ok(spec.eigenvalues);
+    }
+    let n = a11.nrows();
+    let h = Mat::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
         (true, true) => a11[(i, j)],
-        (true, false) => h12[(i, j - n)],
-        (false, true) => h21[(i - n, j)],
+        (true, false) => g[(i, j - n)],
+        (false, true) => q[(i - n, j)],
         (false, false) => -a11[(j - n, i - n)],
-    })
+    });
+    Ok(riccati::eigenvalues(h.as_ref())?)
 }
 
 /// The H2 norm `sqrt(trace(C·P·Cᵀ))` of a stable, strictly proper model, with P the

@@ -26,6 +26,7 @@ mod check;
 mod dare;
 mod error;
 mod expm;
+mod hamiltonian;
 mod kernels;
 mod qr;
 mod reorder;
@@ -37,8 +38,9 @@ pub use care::{are, are_residual, care, AreOptions, AreSolution, CareSolution};
 pub use dare::{dare, DareSolution};
 pub use error::{Error, Result};
 pub use expm::expm;
+pub use hamiltonian::{hamiltonian_eigenvalues, HamiltonianEigenvalues};
 pub use reorder::ordschur;
-pub use schur::{eigenvalues, hessenberg, schur, Hessenberg, Schur};
+pub use schur::{eigenvalues, hessenberg, hessenberg_eigenvalues, schur, Hessenberg, Schur};
 pub use sylvester::{lyap, sylvester};
 
 /// Complex scalar used for eigenvalues (re-exported from faer).

@@ -80,6 +80,41 @@ pub fn eigenvalues(a: MatRef<'_, f64>) -> Result<Vec<c64>> {
     Ok(eigenvalues_of(&h))
 }
 
+/// The eigenvalues of an upper Hessenberg matrix (entries below the subdiagonal are
+/// ignored), by the same QR iteration as [`eigenvalues`] without its O(n³) reduction: for a
+/// caller that holds the Hessenberg form of [`hessenberg`] already.
+///
+/// # Errors
+/// [`Error::NotSquare`], [`Error::NonFinite`], [`Error::SchurNoConvergence`].
+pub fn hessenberg_eigenvalues(h: MatRef<'_, f64>) -> Result<Vec<c64>> {
+    check::square("H", h)?;
+    let n = h.nrows();
+    let mut hs = Sq::zeros(n);
+    for j in 0..n {
+        for i in 0..(j + 2).min(n) {
+            let v = h[(i, j)];
+            if !v.is_finite() {
+                return Err(Error::NonFinite {
+                    name: "H",
+                    row: i,
+                    col: j,
+                    value: v,
+                });
+            }
+            hs.set(i, j, v);
+        }
+    }
+    let mut none = Sq::zeros(0);
+    crate::qr::hqr(&mut hs, &mut none).map_err(|(index, iterations)| {
+        Error::SchurNoConvergence {
+            name: "H",
+            index,
+            iterations,
+        }
+    })?;
+    Ok(eigenvalues_of(&hs))
+}
+
 /// A Hessenberg decomposition `A = Q·H·Qᵀ`, H upper Hessenberg, Q orthogonal.
 #[derive(Clone, Debug)]
 pub struct Hessenberg {
