@@ -41,7 +41,8 @@ pub use margins::{margin, Margins};
 pub use norms::{h2_norm, hinf_norm, hinf_norm_with, HinfNorm, HinfOptions};
 pub use ss::{ss, StateSpace, Timebase};
 pub use structure::{
-    controllable_dimension, ctrb, is_controllable, is_observable, minreal, obsv, STAIRCASE_TOL,
+    controllable_dimension, ctrb, is_controllable, is_observable, minreal, obsv,
+    uncontrollable_modes, unobservable_modes, STAIRCASE_TOL,
 };
 pub use tf::{tf, TransferFunction};
 pub use time::{c2d_zoh, impulse, initial, lsim, step, TimeResponse};

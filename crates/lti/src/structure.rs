@@ -6,7 +6,7 @@
 //! ill-conditioned.
 
 use crate::{Error, Result, StateSpace};
-use faer::Mat;
+use faer::{c64, Mat};
 
 /// Default relative rank tolerance of the staircase: singular values below
 /// `1e-10·max(‖A‖_F, ‖B‖_F)` count as zero.
@@ -133,6 +133,41 @@ pub fn is_observable(sys: &StateSpace) -> Result<bool> {
         STAIRCASE_TOL,
     )?
     .nc == sys.nstates())
+}
+
+/// The uncontrollable modes of (A, B): the eigenvalues of A₂₂ in the staircase form
+/// `ZᵀAZ = [A₁₁ A₁₂; 0 A₂₂]`, `ZᵀB = [B₁; 0]` (tolerance [`STAIRCASE_TOL`]). (A, B) is
+/// stabilisable iff every one has Re < 0.
+///
+/// # Errors
+/// As [`controllable_dimension`]; [`Error::Matrix`] if the eigenvalue iteration fails.
+pub fn uncontrollable_modes(sys: &StateSpace) -> Result<Vec<c64>> {
+    modes_outside(sys.a(), sys.b())
+}
+
+/// The unobservable modes of (C, A) (the uncontrollable modes of (Aᵀ, Cᵀ)). (C, A) is
+/// detectable iff every one has Re < 0.
+///
+/// # Errors
+/// As [`uncontrollable_modes`].
+pub fn unobservable_modes(sys: &StateSpace) -> Result<Vec<c64>> {
+    modes_outside(
+        &sys.a().transpose().to_owned(),
+        &sys.c().transpose().to_owned(),
+    )
+}
+
+fn modes_outside(a: &Mat<f64>, b: &Mat<f64>) -> Result<Vec<c64>> {
+    let st = staircase(a, b, STAIRCASE_TOL)?;
+    let n = a.nrows();
+    if st.nc == n {
+        return Ok(Vec::new());
+    }
+    let a22 =
+        st.a.as_ref()
+            .submatrix(st.nc, st.nc, n - st.nc, n - st.nc)
+            .to_owned();
+    Ok(riccati::eigenvalues(a22.as_ref())?)
 }
 
 /// A minimal realisation (MATLAB `minreal`): the controllable part by the staircase of

@@ -1,0 +1,201 @@
+//! The standing assumptions of the two-Riccati H∞ synthesis (Zhou, Doyle & Glover,
+//! *Robust and Optimal Control*, §17.1 and §17.3; SLICOT SB10FD's checks):
+//!
+//! (A1) (A, B2) stabilisable and (C2, A) detectable;
+//! (A2) D12 full column rank and D21 full row rank;
+//! (A3) `[A − jωI, B2; C1, D12]` full column rank for all ω (no jω-axis zero of P12);
+//! (A4) `[A − jωI, B1; C2, D21]` full row rank for all ω (no jω-axis zero of P21).
+//!
+//! An imaginary-axis pole of A that w cannot reach (or z cannot see) violates (A4) (or
+//! (A3)) at that pole; it is reported as such because it is the common case (an exact
+//! integrator in G with the r-only augmentation) and has its own remedies.
+
+use crate::{Error, GeneralizedPlant, Result};
+use faer::{c64, Mat};
+use lti::StateSpace;
+
+/// Tolerances of [`check_assumptions`].
+#[derive(Clone, Debug)]
+pub struct AssumptionTolerances {
+    /// A singular value of D12 or D21 counts as zero below `rank_tol·σ_max` (default 1e-10).
+    pub rank_tol: f64,
+    /// A pole, mode or zero λ counts as on the imaginary axis when
+    /// `|Re λ| ≤ axis_tol·max(1, |λ|)` (default 1e-8), and a pencil as rank deficient there
+    /// when its smallest singular value is below `axis_tol` times its norm.
+    pub axis_tol: f64,
+}
+
+impl Default for AssumptionTolerances {
+    fn default() -> Self {
+        Self {
+            rank_tol: 1e-10,
+            axis_tol: 1e-8,
+        }
+    }
+}
+
+/// What [`check_assumptions`] verified, one line per assumption, for reports.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct AssumptionReport {
+    /// Human-readable lines, e.g. "D12 has full column rank 1 (σ_min/σ_max = 1)".
+    pub checked: Vec<String>,
+}
+
+/// Checks (A1)–(A4) of the module documentation.
+///
+/// # Errors
+/// [`Error::D12RankDeficient`], [`Error::D21RankDeficient`], [`Error::NotStabilisable`],
+/// [`Error::NotDetectable`] naming the mode, [`Error::ImaginaryAxisPole`],
+/// [`Error::ImaginaryAxisZero`] naming the frequency; [`Error::InvalidOption`].
+pub fn check_assumptions(
+    p: &GeneralizedPlant,
+    tol: &AssumptionTolerances,
+) -> Result<AssumptionReport> {
+    if !(tol.rank_tol > 0.0 && tol.rank_tol < 1.0 && tol.axis_tol > 0.0 && tol.axis_tol < 1.0) {
+        return Err(Error::InvalidOption {
+            name: "AssumptionTolerances",
+            reason: format!(
+                "rank_tol and axis_tol must lie in (0, 1), got {} and {}",
+                tol.rank_tol, tol.axis_tol
+            ),
+        });
+    }
+    let mut checked = Vec::new();
+    let (n, m2, p2) = (p.n(), p.m2(), p.p2());
+
+    // (A2)
+    let (rank, ratio) = rank_of(&p.d12, tol.rank_tol)?;
+    if rank < m2 {
+        return Err(Error::D12RankDeficient { rank, required: m2 });
+    }
+    checked.push(format!(
+        "D12 has full column rank {m2} (σ_min/σ_max = {ratio:.3e})"
+    ));
+    let (rank, ratio) = rank_of(&p.d21, tol.rank_tol)?;
+    if rank < p2 {
+        return Err(Error::D21RankDeficient { rank, required: p2 });
+    }
+    checked.push(format!(
+        "D21 has full row rank {p2} (σ_min/σ_max = {ratio:.3e})"
+    ));
+
+    // (A1)
+    let on_or_right = |l: &c64| l.re >= -tol.axis_tol * l.norm().max(1.0);
+    let zero = |r: usize, c: usize| Mat::<f64>::zeros(r, c);
+    let ab2 = StateSpace::new(p.a.clone(), p.b2.clone(), zero(0, n), zero(0, m2))?;
+    if let Some(mode) = lti::uncontrollable_modes(&ab2)?
+        .into_iter()
+        .find(on_or_right)
+    {
+        return Err(Error::NotStabilisable { mode });
+    }
+    checked.push("(A, B2) is stabilisable".into());
+    let c2a = StateSpace::new(p.a.clone(), zero(n, 0), p.c2.clone(), zero(p2, 0))?;
+    if let Some(mode) = lti::unobservable_modes(&c2a)?.into_iter().find(on_or_right) {
+        return Err(Error::NotDetectable { mode });
+    }
+    checked.push("(C2, A) is detectable".into());
+
+    // Imaginary-axis poles unreachable from w / unseen by z.
+    let on_axis = |l: &c64| l.re.abs() <= tol.axis_tol * l.norm().max(1.0);
+    let poles = if n > 0 {
+        riccati::eigenvalues(p.a.as_ref())?
+    } else {
+        Vec::new()
+    };
+    let axis_poles: Vec<c64> = poles.iter().copied().filter(on_axis).collect();
+    for &pole in axis_poles.iter().filter(|l| l.im >= 0.0) {
+        let s = c64::new(0.0, pole.im);
+        if pencil_deficient(&p.a, &p.b1, &zero(0, n), &zero(0, p.m1()), s, tol.axis_tol)? {
+            return Err(Error::ImaginaryAxisPole {
+                pole,
+                how: "reachable from the exogenous input w (B1)",
+            });
+        }
+        if pencil_deficient(&p.a, &zero(n, 0), &p.c1, &zero(p.p1(), 0), s, tol.axis_tol)? {
+            return Err(Error::ImaginaryAxisPole {
+                pole,
+                how: "observable from the performance output z (C1)",
+            });
+        }
+    }
+    if !axis_poles.is_empty() {
+        checked.push(format!(
+            "{} imaginary-axis plant pole(s) reachable from w and seen by z",
+            axis_poles.len()
+        ));
+    }
+
+    // (A3), (A4)
+    for (which, b, c, d) in [
+        ("P12 = (A, B2, C1, D12)", &p.b2, &p.c1, &p.d12),
+        ("P21 = (A, B1, C2, D21)", &p.b1, &p.c2, &p.d21),
+    ] {
+        if n == 0 {
+            break;
+        }
+        let sys = StateSpace::new(p.a.clone(), b.clone(), c.clone(), d.clone())?;
+        for z in lti::zeros(&sys)?.into_iter().filter(on_axis) {
+            let s = c64::new(0.0, z.im);
+            if pencil_deficient(&p.a, b, c, d, s, tol.axis_tol)? {
+                return Err(Error::ImaginaryAxisZero {
+                    which,
+                    zero: z,
+                    omega: z.im.abs(),
+                });
+            }
+        }
+        checked.push(format!(
+            "{which} has no invariant zero on the imaginary axis"
+        ));
+    }
+    Ok(AssumptionReport { checked })
+}
+
+/// Numerical rank of a real matrix (singular values above `rtol·σ_max`) and σ_min/σ_max.
+pub(crate) fn rank_of(m: &Mat<f64>, rtol: f64) -> Result<(usize, f64)> {
+    if m.nrows() == 0 || m.ncols() == 0 {
+        return Ok((0, 0.0));
+    }
+    let sv = m.singular_values().map_err(|_| lti::Error::NoConvergence {
+        what: "SVD of a feedthrough block",
+        iterations: 0,
+    })?;
+    let smax = sv.iter().copied().fold(0.0f64, f64::max);
+    let smin = sv.iter().copied().fold(f64::INFINITY, f64::min);
+    if smax == 0.0 || !smax.is_finite() {
+        return Ok((0, 0.0));
+    }
+    Ok((sv.iter().filter(|&&s| s > rtol * smax).count(), smin / smax))
+}
+
+/// Whether the Rosenbrock pencil `[A − sI, B; C, D]` loses rank (column rank when it is
+/// tall, row rank when wide) at s: smallest singular value ≤ tol·‖[A B; C D]‖_F.
+fn pencil_deficient(
+    a: &Mat<f64>,
+    b: &Mat<f64>,
+    c: &Mat<f64>,
+    d: &Mat<f64>,
+    s: c64,
+    tol: f64,
+) -> Result<bool> {
+    let (n, m, q) = (a.nrows(), b.ncols(), c.nrows());
+    let pencil = Mat::<c64>::from_fn(n + q, n + m, |i, j| match (i < n, j < n) {
+        (true, true) => c64::new(a[(i, j)], 0.0) - if i == j { s } else { c64::new(0.0, 0.0) },
+        (true, false) => c64::new(b[(i, j - n)], 0.0),
+        (false, true) => c64::new(c[(i - n, j)], 0.0),
+        (false, false) => c64::new(d[(i - n, j - n)], 0.0),
+    });
+    let norm =
+        (a.squared_norm_l2() + b.squared_norm_l2() + c.squared_norm_l2() + d.squared_norm_l2())
+            .sqrt()
+            .max(s.norm());
+    let sv = pencil
+        .singular_values()
+        .map_err(|_| lti::Error::NoConvergence {
+            what: "SVD of the Rosenbrock pencil",
+            iterations: 0,
+        })?;
+    let smin = sv.iter().copied().fold(f64::INFINITY, f64::min);
+    Ok(smin <= tol * norm)
+}

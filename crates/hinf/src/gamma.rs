@@ -1,0 +1,306 @@
+//! The γ-test and the central controller of the normalised plant (D12 = [0; I],
+//! D21 = [0, I], D22 = 0), with the general formulas for D11 ≠ 0 (Glover & Doyle 1988;
+//! Zhou, Doyle & Glover, *Robust and Optimal Control*, Theorem 17.11 and §17.3).
+//!
+//! With `D1• = [D11 D12]`, `D•1 = [D11; D21]`, `B = [B1 B2]`, `C = [C1; C2]`,
+//! `R = D1•ᵀD1• − diag(γ²I, 0)`, `R̃ = D•1D•1ᵀ − diag(γ²I, 0)`:
+//!
+//! - X∞ is the stabilising solution of `AₓᵀX + XAₓ − X·Gₓ·X + Qₓ = 0` with
+//!   `Aₓ = A − B R⁻¹ D1•ᵀC1`, `Gₓ = B R⁻¹ Bᵀ`, `Qₓ = C1ᵀC1 − C1ᵀD1• R⁻¹ D1•ᵀC1`;
+//! - Y∞ of the dual `A_yY + YA_yᵀ − Y·G_y·Y + Q_y = 0` with `A_y = A − B1D•1ᵀ R̃⁻¹ C`,
+//!   `G_y = Cᵀ R̃⁻¹ C`, `Q_y = B1B1ᵀ − B1D•1ᵀ R̃⁻¹ D•1B1ᵀ`;
+//! - γ is feasible iff γ > max(σ̄[D1111 D1112], σ̄[D1111ᵀ D1121ᵀ]), both stabilising
+//!   solutions exist, X∞ ⪰ 0, Y∞ ⪰ 0 and ρ(X∞Y∞) < γ²;
+//! - `F = −R⁻¹(D1•ᵀC1 + BᵀX∞)`, `L = −(B1D•1ᵀ + Y∞Cᵀ)R̃⁻¹`, `Z = (I − γ⁻²Y∞X∞)⁻¹`, and
+//!   the central controller is `D̂11 = −D1121D1111ᵀ(γ²I − D1111D1111ᵀ)⁻¹D1112 − D1122`,
+//!   `B̂1 = Z(−L2 + (B2 + L12)D̂11)`, `Ĉ1 = F2 − D̂11(C2 + F12)`,
+//!   `Â = A + BF − B̂1(C2 + F12)`, `K = [Â, B̂1; Ĉ1, D̂11]`.
+//!
+//! For D11 = 0 this is DESIGN.md's formula
+//! `A_K = A + γ⁻²B1B1ᵀX + B2F + ZL(C2 + γ⁻²D21B1ᵀX)`, `B_K = −ZL`, `C_K = F`, `D_K = 0`
+//! (the term `γ⁻²D21B1ᵀX` is the one the paper's eq. 38 drops).
+
+use crate::{Error, GeneralizedPlant, Infeasibility, Result};
+use faer::linalg::solvers::Solve;
+use faer::{Mat, Side};
+use lti::StateSpace;
+
+/// One γ-test of the iteration: which tests passed and their margins.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GammaTest {
+    /// The γ tested.
+    pub gamma: f64,
+    /// Whether every test passed.
+    pub feasible: bool,
+    /// Smallest eigenvalue of X∞ over its largest magnitude (≥ −psd_tol to pass), when X∞
+    /// was computed.
+    pub x_min_eig: Option<f64>,
+    /// The same for Y∞.
+    pub y_min_eig: Option<f64>,
+    /// ρ(X∞Y∞)/γ² (< 1 to pass), when both were computed.
+    pub rho_ratio: Option<f64>,
+    /// The first test that failed.
+    pub failure: Option<Infeasibility>,
+}
+
+/// The Riccati solutions and gains at a feasible γ.
+#[derive(Clone, Debug)]
+pub(crate) struct Solution {
+    pub gamma: f64,
+    pub x: Mat<f64>,
+    pub y: Mat<f64>,
+    f: Mat<f64>,
+    l: Mat<f64>,
+}
+
+/// The γ-independent data of a normalised plant (D22 ignored: loop shifting handles it).
+pub(crate) struct Core {
+    p: GeneralizedPlant,
+    b: Mat<f64>,
+    c: Mat<f64>,
+    r0: Mat<f64>,
+    rt0: Mat<f64>,
+    d1t_c1: Mat<f64>,
+    c1t_c1: Mat<f64>,
+    b1_dt1: Mat<f64>,
+    b1_b1t: Mat<f64>,
+    pub d11_bound: f64,
+}
+
+fn sigma_max(m: Mat<f64>) -> Result<f64> {
+    if m.nrows() == 0 || m.ncols() == 0 {
+        return Ok(0.0);
+    }
+    let sv = m.singular_values().map_err(|_| lti::Error::NoConvergence {
+        what: "SVD of a D11 block",
+        iterations: 0,
+    })?;
+    Ok(sv.iter().copied().fold(0.0, f64::max))
+}
+
+fn sym(x: &Mat<f64>) -> Mat<f64> {
+    Mat::from_fn(x.nrows(), x.ncols(), |i, j| 0.5 * (x[(i, j)] + x[(j, i)]))
+}
+
+fn hcat(a: &Mat<f64>, b: &Mat<f64>) -> Mat<f64> {
+    let (r, ca) = (a.nrows(), a.ncols());
+    Mat::from_fn(r, ca + b.ncols(), |i, j| {
+        if j < ca {
+            a[(i, j)]
+        } else {
+            b[(i, j - ca)]
+        }
+    })
+}
+
+fn vcat(a: &Mat<f64>, b: &Mat<f64>) -> Mat<f64> {
+    let (ra, c) = (a.nrows(), a.ncols());
+    Mat::from_fn(ra + b.nrows(), c, |i, j| {
+        if i < ra {
+            a[(i, j)]
+        } else {
+            b[(i - ra, j)]
+        }
+    })
+}
+
+fn rows(m: &Mat<f64>, r0: usize, r1: usize) -> Mat<f64> {
+    m.as_ref().submatrix(r0, 0, r1 - r0, m.ncols()).to_owned()
+}
+
+fn cols(m: &Mat<f64>, c0: usize, c1: usize) -> Mat<f64> {
+    m.as_ref().submatrix(0, c0, m.nrows(), c1 - c0).to_owned()
+}
+
+/// Smallest eigenvalue of a symmetric matrix over its largest magnitude (0 for X = 0).
+fn relative_min_eig(x: &Mat<f64>) -> Result<f64> {
+    if x.nrows() == 0 {
+        return Ok(0.0);
+    }
+    let ev =
+        sym(x)
+            .self_adjoint_eigenvalues(Side::Lower)
+            .map_err(|_| lti::Error::NoConvergence {
+                what: "symmetric eigenvalues of a Riccati solution",
+                iterations: 0,
+            })?;
+    let big = ev.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    Ok(if big == 0.0 { 0.0 } else { ev[0] / big })
+}
+
+impl Core {
+    pub fn new(p: GeneralizedPlant) -> Result<Self> {
+        let (m1, m2, p1, p2) = (p.m1(), p.m2(), p.p1(), p.p2());
+        let b = hcat(&p.b1, &p.b2);
+        let c = vcat(&p.c1, &p.c2);
+        let d1 = hcat(&p.d11, &p.d12);
+        let dt1 = vcat(&p.d11, &p.d21);
+        // max(σ̄[D1111 D1112], σ̄[D1111; D1121]): the first p1 − m2 rows and the first
+        // m1 − p2 columns of the normalised D11.
+        let d11_bound =
+            sigma_max(rows(&p.d11, 0, p1 - m2))?.max(sigma_max(cols(&p.d11, 0, m1 - p2))?);
+        Ok(Self {
+            r0: d1.transpose() * &d1,
+            rt0: &dt1 * dt1.transpose(),
+            d1t_c1: d1.transpose() * &p.c1,
+            c1t_c1: p.c1.transpose() * &p.c1,
+            b1_dt1: &p.b1 * dt1.transpose(),
+            b1_b1t: &p.b1 * p.b1.transpose(),
+            b,
+            c,
+            d11_bound,
+            p,
+        })
+    }
+
+    /// The γ-test; the solution when feasible. Numerical failures that are not a verdict
+    /// on γ (non-finite data, a QR iteration that does not converge) are errors.
+    pub fn test(
+        &self,
+        gamma: f64,
+        are: &riccati::AreOptions,
+        psd_tol: f64,
+    ) -> Result<(GammaTest, Option<Solution>)> {
+        let mut t = GammaTest {
+            gamma,
+            feasible: false,
+            x_min_eig: None,
+            y_min_eig: None,
+            rho_ratio: None,
+            failure: None,
+        };
+        let fail = |mut t: GammaTest, why: Infeasibility| {
+            t.failure = Some(why);
+            Ok((t, None))
+        };
+        if gamma <= self.d11_bound {
+            return fail(
+                t,
+                Infeasibility::D11Bound {
+                    bound: self.d11_bound,
+                },
+            );
+        }
+        let p = &self.p;
+        let (n, m1, p1) = (p.n(), p.m1(), p.p1());
+        let g2 = gamma * gamma;
+        // X∞.
+        let mut r = self.r0.clone();
+        for i in 0..m1 {
+            r[(i, i)] -= g2;
+        }
+        let rlu = r.partial_piv_lu();
+        let rinv_d1t_c1 = rlu.solve(&self.d1t_c1);
+        let rinv_bt = rlu.solve(self.b.transpose());
+        let ax = &p.a - &self.b * &rinv_d1t_c1;
+        let gx = sym(&(&self.b * &rinv_bt));
+        let qx = sym(&(&self.c1t_c1 - self.d1t_c1.transpose() * &rinv_d1t_c1));
+        let x = match riccati::are(ax.as_ref(), gx.as_ref(), qx.as_ref(), are) {
+            Ok(s) => s.x,
+            Err(riccati::Error::ImaginaryAxisEigenvalue { eigenvalue, .. }) => {
+                return fail(t, Infeasibility::XImaginaryAxis { eigenvalue })
+            }
+            Err(riccati::Error::SingularU11 { rcond }) => {
+                return fail(t, Infeasibility::XNotGraph { rcond })
+            }
+            Err(e) => return Err(e.into()),
+        };
+        let xe = relative_min_eig(&x)?;
+        t.x_min_eig = Some(xe);
+        if xe < -psd_tol {
+            return fail(t, Infeasibility::XIndefinite { min_eigenvalue: xe });
+        }
+        // Y∞.
+        let mut rt = self.rt0.clone();
+        for i in 0..p1 {
+            rt[(i, i)] -= g2;
+        }
+        let rtlu = rt.partial_piv_lu();
+        let rtinv_c = rtlu.solve(&self.c);
+        let rtinv_dt1_b1t = rtlu.solve(self.b1_dt1.transpose());
+        let ay = &p.a - &self.b1_dt1 * &rtinv_c;
+        let gy = sym(&(self.c.transpose() * &rtinv_c));
+        let qy = sym(&(&self.b1_b1t - &self.b1_dt1 * &rtinv_dt1_b1t));
+        let ayt = ay.transpose().to_owned();
+        let y = match riccati::are(ayt.as_ref(), gy.as_ref(), qy.as_ref(), are) {
+            Ok(s) => s.x,
+            Err(riccati::Error::ImaginaryAxisEigenvalue { eigenvalue, .. }) => {
+                return fail(t, Infeasibility::YImaginaryAxis { eigenvalue })
+            }
+            Err(riccati::Error::SingularU11 { rcond }) => {
+                return fail(t, Infeasibility::YNotGraph { rcond })
+            }
+            Err(e) => return Err(e.into()),
+        };
+        let ye = relative_min_eig(&y)?;
+        t.y_min_eig = Some(ye);
+        if ye < -psd_tol {
+            return fail(t, Infeasibility::YIndefinite { min_eigenvalue: ye });
+        }
+        // ρ(X∞Y∞) < γ².
+        let rho = if n == 0 {
+            0.0
+        } else {
+            riccati::eigenvalues((&x * &y).as_ref())?
+                .iter()
+                .fold(0.0f64, |a, l| a.max(l.norm()))
+        };
+        t.rho_ratio = Some(rho / g2);
+        if rho >= g2 {
+            return fail(t, Infeasibility::Coupling { rho, gamma2: g2 });
+        }
+        t.feasible = true;
+        // Gains.
+        let f = -(&rinv_d1t_c1 + &rinv_bt * &x);
+        let l = -(rtlu
+            .solve(self.b1_dt1.transpose() + &self.c * &y)
+            .transpose()
+            .to_owned());
+        Ok((t, Some(Solution { gamma, x, y, f, l })))
+    }
+
+    /// The central controller (ũ = K̃·ỹ) of the normalised plant with D22 = 0.
+    pub fn central(&self, s: &Solution) -> Result<StateSpace> {
+        let p = &self.p;
+        let (n, m1, m2, p1, p2) = (p.n(), p.m1(), p.m2(), p.p1(), p.p2());
+        let g2 = s.gamma * s.gamma;
+        let (q1, r1) = (p1 - m2, m1 - p2);
+        let d = &p.d11;
+        let d1111 = d.as_ref().submatrix(0, 0, q1, r1).to_owned();
+        let d1112 = d.as_ref().submatrix(0, r1, q1, p2).to_owned();
+        let d1121 = d.as_ref().submatrix(q1, 0, m2, r1).to_owned();
+        let d1122 = d.as_ref().submatrix(q1, r1, m2, p2).to_owned();
+        let dk = if q1 > 0 && r1 > 0 {
+            let mut g = -(&d1111 * d1111.transpose());
+            for i in 0..q1 {
+                g[(i, i)] += g2;
+            }
+            -(&d1121 * d1111.transpose() * g.partial_piv_lu().solve(&d1112)) - &d1122
+        } else {
+            -d1122
+        };
+        let f2 = rows(&s.f, m1, m1 + m2);
+        let f12 = rows(&s.f, m1 - p2, m1);
+        let l2 = cols(&s.l, p1, p1 + p2);
+        let l12 = cols(&s.l, p1 - m2, p1);
+        // Z = (I − γ⁻²YX)⁻¹, applied by a solve.
+        let mut zinv = -(&s.y * &s.x) * faer::Scale(1.0 / g2);
+        for i in 0..n {
+            zinv[(i, i)] += 1.0;
+        }
+        let zlu = zinv.partial_piv_lu();
+        let bk = zlu.solve(-&l2 + (&p.b2 + &l12) * &dk);
+        let c2f = &p.c2 + &f12;
+        let ck = &f2 - &dk * &c2f;
+        let ak = &p.a + &self.b * &s.f - &bk * &c2f;
+        if !(ak.norm_max().is_finite() && bk.norm_max().is_finite()) {
+            return Err(Error::Verification {
+                gamma: s.gamma,
+                reason: "the controller matrices are not finite: I − γ⁻²YX is numerically \
+                         singular this close to the optimal γ (back off γ slightly)"
+                    .into(),
+            });
+        }
+        Ok(StateSpace::new(ak, bk, ck, dk)?)
+    }
+}

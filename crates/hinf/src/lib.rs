@@ -1,0 +1,46 @@
+//! H∞ synthesis by the two-Riccati (Glover–Doyle / DGKF) formulas.
+//!
+//! - [`GeneralizedPlant`]: `P = [A, B1, B2; C1, D11, D12; C2, D21, D22]` with its partition;
+//! - [`check_assumptions`]: stabilisability, detectability, ranks of D12 and D21, jω-axis
+//!   zeros of P12 and P21, imaginary-axis poles w cannot reach — each with its own error;
+//! - [`hinfsyn`] / [`hinfsyn_plant`]: γ-iteration to a relative tolerance, the central
+//!   controller, verification; [`hinfsyn_at`]: the central controller at a fixed γ;
+//! - [`mixsyn`]: mixed sensitivity from G, W1, W2, W3 (MATLAB `mixsyn`).
+//!
+//! Conventions as MATLAB's `hinfsyn`: the controller closes `u = K·y` (no sign change), and
+//! the closed loop is `lft(P, K)`. For mixed sensitivity, y is the error e = r − y_G, so K is
+//! the usual negative-feedback compensator of G.
+//!
+//! # Example: the paper's depth controller
+//! ```
+//! use hinf::{hinfsyn_at, HinfsynOptions};
+//! use weights::{augw_with, Exogenous};
+//! let g = lti::tf(&[0.0095], &[1.0, 0.96, 0.0])?.to_ss()?;
+//! let w1 = lti::tf(&[10.0], &[100.0, 1.0])?.to_ss()?;
+//! let w2 = lti::tf(&[1e-3], &[1.0])?.to_ss()?;
+//! let w3 = lti::tf(&[1.0, 550.0], &[300.0, 800.0])?.to_ss()?;
+//! let p = augw_with(&g, Some(&w1), Some(&w2), Some(&w3), Exogenous::ReferenceDisturbanceNoise)?;
+//! let syn = hinfsyn_at(&p.plant, p.nmeas, p.ncon, 0.9757811, &HinfsynOptions::default())?;
+//! let k = syn.k.to_tf()?;
+//! let (num, den) = (k.num(0, 0), k.den(0, 0));
+//! let lead = den[0];
+//! assert!((num[0] / lead - 1078.17).abs() < 0.5);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+#![warn(missing_docs)]
+
+mod assumptions;
+mod error;
+mod gamma;
+mod normalize;
+mod plant;
+mod synth;
+
+pub use assumptions::{check_assumptions, AssumptionReport, AssumptionTolerances};
+pub use error::{Error, Infeasibility, Result};
+pub use gamma::GammaTest;
+pub use plant::GeneralizedPlant;
+pub use synth::{
+    hinfsyn, hinfsyn_at, hinfsyn_plant, hinfsyn_plant_at, mixsyn, HinfSynthesis, HinfsynOptions,
+};

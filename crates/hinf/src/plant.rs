@@ -1,0 +1,181 @@
+//! The generalized plant `P = [A, B1, B2; C1, D11, D12; C2, D21, D22]`.
+
+use crate::{Error, Result};
+use faer::Mat;
+use lti::StateSpace;
+
+/// The generalized plant of an H∞ problem:
+///
+/// `ẋ = A x + B1 w + B2 u`, `z = C1 x + D11 w + D12 u`, `y = C2 x + D21 w + D22 u`,
+///
+/// with w the exogenous inputs (m1), u the controls (m2 = ncon), z the performance outputs
+/// (p1) and y the measurements (p2 = nmeas). The controller closes `u = K·y`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GeneralizedPlant {
+    /// A (n×n).
+    pub a: Mat<f64>,
+    /// B1 (n×m1).
+    pub b1: Mat<f64>,
+    /// B2 (n×m2).
+    pub b2: Mat<f64>,
+    /// C1 (p1×n).
+    pub c1: Mat<f64>,
+    /// C2 (p2×n).
+    pub c2: Mat<f64>,
+    /// D11 (p1×m1).
+    pub d11: Mat<f64>,
+    /// D12 (p1×m2).
+    pub d12: Mat<f64>,
+    /// D21 (p2×m1).
+    pub d21: Mat<f64>,
+    /// D22 (p2×m2).
+    pub d22: Mat<f64>,
+}
+
+impl GeneralizedPlant {
+    /// From its nine blocks, checking that their sizes fit together and are finite.
+    ///
+    /// # Errors
+    /// [`Error::Partition`] naming the block that does not fit; [`Error::Lti`] for a
+    /// non-finite entry.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        a: Mat<f64>,
+        b1: Mat<f64>,
+        b2: Mat<f64>,
+        c1: Mat<f64>,
+        c2: Mat<f64>,
+        d11: Mat<f64>,
+        d12: Mat<f64>,
+        d21: Mat<f64>,
+        d22: Mat<f64>,
+    ) -> Result<Self> {
+        let n = a.nrows();
+        let (m1, m2, p1, p2) = (b1.ncols(), b2.ncols(), c1.nrows(), c2.nrows());
+        let checks: [(&str, &Mat<f64>, usize, usize); 9] = [
+            ("A", &a, n, n),
+            ("B1", &b1, n, m1),
+            ("B2", &b2, n, m2),
+            ("C1", &c1, p1, n),
+            ("C2", &c2, p2, n),
+            ("D11", &d11, p1, m1),
+            ("D12", &d12, p1, m2),
+            ("D21", &d21, p2, m1),
+            ("D22", &d22, p2, m2),
+        ];
+        for (name, m, r, c) in checks {
+            if m.nrows() != r || m.ncols() != c {
+                return Err(Error::Partition {
+                    reason: format!(
+                        "{name} is {}×{} but must be {r}×{c} (n = {n}, m1 = {m1}, m2 = {m2}, \
+                         p1 = {p1}, p2 = {p2})",
+                        m.nrows(),
+                        m.ncols()
+                    ),
+                });
+            }
+        }
+        let p = Self {
+            a,
+            b1,
+            b2,
+            c1,
+            c2,
+            d11,
+            d12,
+            d21,
+            d22,
+        };
+        p.to_ss()?; // finiteness
+        Ok(p)
+    }
+
+    /// Splits a state-space model with inputs `[w; u]` and outputs `[z; y]`: the last
+    /// `ncon` inputs are the controls and the last `nmeas` outputs the measurements
+    /// (MATLAB `hinfsyn(P, nmeas, ncon)`).
+    ///
+    /// # Errors
+    /// [`Error::Partition`] when nmeas or ncon is zero or leaves no exogenous input or
+    /// performance output.
+    pub fn from_ss(p: &StateSpace, nmeas: usize, ncon: usize) -> Result<Self> {
+        let (m, q) = (p.ninputs(), p.noutputs());
+        if nmeas == 0 || ncon == 0 {
+            return Err(Error::Partition {
+                reason: format!("nmeas and ncon must be at least 1, got {nmeas} and {ncon}"),
+            });
+        }
+        if ncon >= m || nmeas >= q {
+            return Err(Error::Partition {
+                reason: format!(
+                    "the plant has {m} inputs and {q} outputs: ncon = {ncon} and nmeas = \
+                     {nmeas} must leave at least one exogenous input and one performance output"
+                ),
+            });
+        }
+        let (m1, p1, n) = (m - ncon, q - nmeas, p.nstates());
+        let blk = |x: &Mat<f64>, r0: usize, c0: usize, r: usize, c: usize| {
+            x.as_ref().submatrix(r0, c0, r, c).to_owned()
+        };
+        Self::new(
+            p.a().clone(),
+            blk(p.b(), 0, 0, n, m1),
+            blk(p.b(), 0, m1, n, ncon),
+            blk(p.c(), 0, 0, p1, n),
+            blk(p.c(), p1, 0, nmeas, n),
+            blk(p.d(), 0, 0, p1, m1),
+            blk(p.d(), 0, m1, p1, ncon),
+            blk(p.d(), p1, 0, nmeas, m1),
+            blk(p.d(), p1, m1, nmeas, ncon),
+        )
+    }
+
+    /// The plant as one state-space model with inputs `[w; u]` and outputs `[z; y]`.
+    ///
+    /// # Errors
+    /// [`Error::Lti`] for a non-finite entry.
+    pub fn to_ss(&self) -> Result<StateSpace> {
+        let (n, m1, m2, p1, p2) = (self.n(), self.m1(), self.m2(), self.p1(), self.p2());
+        let b = Mat::from_fn(n, m1 + m2, |i, j| {
+            if j < m1 {
+                self.b1[(i, j)]
+            } else {
+                self.b2[(i, j - m1)]
+            }
+        });
+        let c = Mat::from_fn(p1 + p2, n, |i, j| {
+            if i < p1 {
+                self.c1[(i, j)]
+            } else {
+                self.c2[(i - p1, j)]
+            }
+        });
+        let d = Mat::from_fn(p1 + p2, m1 + m2, |i, j| match (i < p1, j < m1) {
+            (true, true) => self.d11[(i, j)],
+            (true, false) => self.d12[(i, j - m1)],
+            (false, true) => self.d21[(i - p1, j)],
+            (false, false) => self.d22[(i - p1, j - m1)],
+        });
+        Ok(StateSpace::new(self.a.clone(), b, c, d)?)
+    }
+
+    /// The number of states n.
+    pub fn n(&self) -> usize {
+        self.a.nrows()
+    }
+    /// The number of exogenous inputs m1.
+    pub fn m1(&self) -> usize {
+        self.b1.ncols()
+    }
+    /// The number of controls m2 (ncon).
+    pub fn m2(&self) -> usize {
+        self.b2.ncols()
+    }
+    /// The number of performance outputs p1.
+    pub fn p1(&self) -> usize {
+        self.c1.nrows()
+    }
+    /// The number of measurements p2 (nmeas).
+    pub fn p2(&self) -> usize {
+        self.c2.nrows()
+    }
+}

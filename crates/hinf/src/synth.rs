@@ -1,0 +1,379 @@
+//! `hinfsyn`: γ-iteration, the central controller, loop shifting and verification.
+
+use crate::assumptions::{check_assumptions, AssumptionReport, AssumptionTolerances};
+use crate::gamma::{Core, GammaTest, Solution};
+use crate::normalize::{normalize, Normalized};
+use crate::{Error, GeneralizedPlant, Result};
+use faer::Mat;
+use lti::StateSpace;
+
+/// Options of [`hinfsyn`] and [`hinfsyn_at`].
+#[derive(Clone, Debug)]
+pub struct HinfsynOptions {
+    /// Relative γ tolerance of the iteration: it stops when
+    /// `γ_feasible − γ_infeasible ≤ tol·γ_feasible` (default 1e-6, the accuracy the
+    /// acceptance tests ask for; MATLAB's default is 1e-2).
+    pub tol: f64,
+    /// Where the search for a feasible γ starts (default: max(1, 2·the D11 bound)).
+    pub gamma_start: Option<f64>,
+    /// The largest γ tried before giving up (default 1e8).
+    pub gamma_max: f64,
+    /// The controller is built at `backoff·γ_feasible` (default 1.0: at the best feasible γ
+    /// found). A value such as 1.01 trades 1 % of performance for a better conditioned
+    /// controller near the optimum, as MATLAB and RAOC do.
+    pub backoff: f64,
+    /// Bound on γ-tests (default 200; bisection to 1e-6 needs about 25).
+    pub max_tests: usize,
+    /// X∞, Y∞ count as positive semidefinite when their smallest eigenvalue is at least
+    /// `−psd_tol` times their largest magnitude (default 1e-8).
+    pub psd_tol: f64,
+    /// Options of the two Riccati solves (the imaginary-axis tolerance in particular).
+    pub are: riccati::AreOptions,
+    /// Tolerances of the assumption checks.
+    pub assumptions: AssumptionTolerances,
+    /// Verify the result: closed loop stable and `‖CL‖∞ ≤ γ·(1 + verify_tol)` (default true,
+    /// verify_tol 1e-6).
+    pub verify: bool,
+    /// See `verify`.
+    pub verify_tol: f64,
+}
+
+impl Default for HinfsynOptions {
+    fn default() -> Self {
+        Self {
+            tol: 1e-6,
+            gamma_start: None,
+            gamma_max: 1e8,
+            backoff: 1.0,
+            max_tests: 200,
+            psd_tol: 1e-8,
+            are: riccati::AreOptions::default(),
+            assumptions: AssumptionTolerances::default(),
+            verify: true,
+            verify_tol: 1e-6,
+        }
+    }
+}
+
+/// A synthesised H∞ controller and its evidence.
+#[derive(Clone, Debug)]
+pub struct HinfSynthesis {
+    /// The controller, `u = K·y` (positive feedback into P's control input, as MATLAB).
+    pub k: StateSpace,
+    /// The closed loop `lft(P, K)` from w to z.
+    pub closed_loop: StateSpace,
+    /// The γ the controller was built at.
+    pub gamma: f64,
+    /// `[γ_infeasible, γ_feasible]` at the end of the iteration (for a fixed-γ design,
+    /// `[None, γ]`); the lower end is the D11 bound (or 0) when no infeasible γ was met.
+    pub gamma_bracket: (Option<f64>, f64),
+    /// ‖lft(P, K)‖∞ (when verified).
+    pub closed_loop_norm: Option<f64>,
+    /// X∞ of the scaled plant at `gamma`.
+    pub x: Mat<f64>,
+    /// Y∞ of the scaled plant at `gamma`.
+    pub y: Mat<f64>,
+    /// Every γ-test in order.
+    pub trace: Vec<GammaTest>,
+    /// What the assumption checks verified.
+    pub assumptions: AssumptionReport,
+}
+
+fn check_options(o: &HinfsynOptions) -> Result<()> {
+    let bad = |name: &'static str, reason: String| Err(Error::InvalidOption { name, reason });
+    if !(o.tol > 0.0 && o.tol < 1.0) {
+        return bad("tol", format!("must lie in (0, 1), got {}", o.tol));
+    }
+    if !(o.gamma_max.is_finite() && o.gamma_max > 0.0) {
+        return bad(
+            "gamma_max",
+            format!("must be positive and finite, got {}", o.gamma_max),
+        );
+    }
+    if let Some(g) = o.gamma_start {
+        if !(g.is_finite() && g > 0.0) {
+            return bad(
+                "gamma_start",
+                format!("must be positive and finite, got {g}"),
+            );
+        }
+    }
+    if !(o.backoff.is_finite() && o.backoff >= 1.0) {
+        return bad(
+            "backoff",
+            format!("must be finite and at least 1, got {}", o.backoff),
+        );
+    }
+    if !(o.psd_tol >= 0.0 && o.psd_tol < 1.0) {
+        return bad("psd_tol", format!("must lie in [0, 1), got {}", o.psd_tol));
+    }
+    if !(o.verify_tol >= 0.0 && o.verify_tol.is_finite()) {
+        return bad(
+            "verify_tol",
+            format!("must be finite and non-negative, got {}", o.verify_tol),
+        );
+    }
+    if o.max_tests == 0 {
+        return bad("max_tests", "must be at least 1".into());
+    }
+    Ok(())
+}
+
+/// The scaled problem, ready for γ-tests.
+struct Prepared {
+    original: StateSpace,
+    scaled: Normalized,
+    core: Core,
+    assumptions: AssumptionReport,
+}
+
+fn prepare(p: &GeneralizedPlant, opts: &HinfsynOptions) -> Result<Prepared> {
+    check_options(opts)?;
+    let assumptions = check_assumptions(p, &opts.assumptions)?;
+    let scaled = normalize(p)?;
+    let mut core_plant = scaled.plant.clone();
+    core_plant.d22 = Mat::zeros(p.p2(), p.m2());
+    let core = Core::new(core_plant)?;
+    Ok(Prepared {
+        original: p.to_ss()?,
+        scaled,
+        core,
+        assumptions,
+    })
+}
+
+impl Prepared {
+    /// The controller of the original plant from a solution of the scaled one:
+    /// loop shifting for D22 (`K̃ = K̃₀(I + D̃22K̃₀)⁻¹`), then `K = R₁₂⁻¹·K̃·L₂₁⁻¹`.
+    fn controller(&self, s: &Solution) -> Result<StateSpace> {
+        let k0 = self.core.central(s)?;
+        let d22 = &self.scaled.plant.d22;
+        let kt = if d22.norm_max() > 0.0 {
+            lti::feedback(&k0, &StateSpace::gain(d22.clone())?, -1.0)?
+        } else {
+            k0
+        };
+        let (a, b, c, d) = kt.into_parts();
+        let r = &self.scaled.r12_inv;
+        let l = &self.scaled.l21_inv;
+        Ok(StateSpace::new(a, &b * l, r * &c, r * &d * l)?)
+    }
+
+    fn finish(
+        &self,
+        s: Solution,
+        bracket: (Option<f64>, f64),
+        trace: Vec<GammaTest>,
+        opts: &HinfsynOptions,
+    ) -> Result<HinfSynthesis> {
+        let k = self.controller(&s)?;
+        let closed_loop = lti::lft(&self.original, &k)?;
+        let mut closed_loop_norm = None;
+        if opts.verify {
+            if let Some(pole) = lti::poles(&closed_loop)?
+                .into_iter()
+                .filter(|p| p.re >= 0.0)
+                .max_by(|a, b| a.re.total_cmp(&b.re))
+            {
+                return Err(Error::Verification {
+                    gamma: s.gamma,
+                    reason: format!("the closed loop has the unstable pole {pole:.6e}"),
+                });
+            }
+            let norm = lti::hinf_norm(&closed_loop)?.norm;
+            if norm > s.gamma * (1.0 + opts.verify_tol) {
+                return Err(Error::Verification {
+                    gamma: s.gamma,
+                    reason: format!(
+                        "‖lft(P, K)‖∞ = {norm:.9e} exceeds γ·(1 + {:.1e})",
+                        opts.verify_tol
+                    ),
+                });
+            }
+            closed_loop_norm = Some(norm);
+        }
+        Ok(HinfSynthesis {
+            k,
+            closed_loop,
+            gamma: s.gamma,
+            gamma_bracket: bracket,
+            closed_loop_norm,
+            x: s.x,
+            y: s.y,
+            trace,
+            assumptions: self.assumptions.clone(),
+        })
+    }
+}
+
+/// The central H∞ controller at a fixed γ (no iteration): the paper's K(s) is the one of
+/// its eq. (24) problem at γ = 0.9757811. See [`hinfsyn_plant`] for the method.
+///
+/// # Errors
+/// [`Error::Infeasible`] naming the failed test at this γ; as [`hinfsyn_plant`].
+pub fn hinfsyn_at(
+    p: &StateSpace,
+    nmeas: usize,
+    ncon: usize,
+    gamma: f64,
+    opts: &HinfsynOptions,
+) -> Result<HinfSynthesis> {
+    hinfsyn_plant_at(&GeneralizedPlant::from_ss(p, nmeas, ncon)?, gamma, opts)
+}
+
+/// [`hinfsyn_at`] on a [`GeneralizedPlant`].
+///
+/// # Errors
+/// As [`hinfsyn_at`].
+pub fn hinfsyn_plant_at(
+    p: &GeneralizedPlant,
+    gamma: f64,
+    opts: &HinfsynOptions,
+) -> Result<HinfSynthesis> {
+    if !(gamma.is_finite() && gamma > 0.0) {
+        return Err(Error::InvalidOption {
+            name: "gamma",
+            reason: format!("must be positive and finite, got {gamma}"),
+        });
+    }
+    let prep = prepare(p, opts)?;
+    let (t, sol) = prep.core.test(gamma, &opts.are, opts.psd_tol)?;
+    let Some(sol) = sol else {
+        return Err(Error::Infeasible {
+            gamma,
+            reason: t.failure.expect("an infeasible test names its failure"),
+        });
+    };
+    prep.finish(sol, (None, gamma), vec![t], opts)
+}
+
+/// H∞ synthesis (MATLAB `hinfsyn(P, nmeas, ncon)`): the last `ncon` inputs of P are the
+/// controls, the last `nmeas` outputs the measurements. See [`hinfsyn_plant`].
+///
+/// # Errors
+/// As [`hinfsyn_plant`].
+pub fn hinfsyn(
+    p: &StateSpace,
+    nmeas: usize,
+    ncon: usize,
+    opts: &HinfsynOptions,
+) -> Result<HinfSynthesis> {
+    hinfsyn_plant(&GeneralizedPlant::from_ss(p, nmeas, ncon)?, opts)
+}
+
+/// γ-iterating H∞ synthesis by the two-Riccati formulas of Glover & Doyle (1988) and
+/// Doyle, Glover, Khargonekar & Francis (1989), in the general form of Zhou, Doyle & Glover
+/// ch. 17 (D11 ≠ 0 allowed, D22 ≠ 0 by loop shifting):
+///
+/// 1. the assumptions (A1)–(A4) are checked ([`check_assumptions`]);
+/// 2. the plant is scaled to D12 = [0; I], D21 = [0, I];
+/// 3. from γ₀ = max(1, 2·γ_D11) γ is doubled until feasible (up to `gamma_max`), then
+///    bisected (geometrically once a positive lower bound is known) until
+///    `γ_feasible − γ_infeasible ≤ tol·γ_feasible`; at most `max_tests` γ-tests;
+/// 4. the central controller is built at `backoff·γ_feasible` and mapped back;
+/// 5. it is verified: lft(P, K) stable and ‖lft(P, K)‖∞ ≤ γ(1 + verify_tol).
+///
+/// # Errors
+/// Assumption violations ([`Error::NotStabilisable`], [`Error::D12RankDeficient`],
+/// [`Error::ImaginaryAxisPole`], …); [`Error::NoFeasibleGamma`]; [`Error::Verification`];
+/// [`Error::InvalidOption`].
+pub fn hinfsyn_plant(p: &GeneralizedPlant, opts: &HinfsynOptions) -> Result<HinfSynthesis> {
+    let prep = prepare(p, opts)?;
+    let bound = prep.core.d11_bound;
+    let mut trace = Vec::new();
+    let test = |gamma: f64, trace: &mut Vec<GammaTest>| -> Result<Option<Solution>> {
+        let (t, s) = prep.core.test(gamma, &opts.are, opts.psd_tol)?;
+        trace.push(t);
+        Ok(s)
+    };
+    let mut lo: Option<f64> = None;
+    let mut gamma = opts
+        .gamma_start
+        .unwrap_or_else(|| (2.0 * bound).max(1.0))
+        .max(bound * (1.0 + opts.tol));
+    // Upper bound by doubling.
+    let (mut hi, mut best) = loop {
+        if trace.len() >= opts.max_tests {
+            return Err(Error::NoFeasibleGamma {
+                gamma_max: gamma,
+                reason: trace
+                    .last()
+                    .and_then(|t: &GammaTest| t.failure.clone())
+                    .expect("infeasible tests name their failure"),
+            });
+        }
+        if let Some(s) = test(gamma, &mut trace)? {
+            break (gamma, s);
+        }
+        lo = Some(gamma);
+        if gamma >= opts.gamma_max {
+            return Err(Error::NoFeasibleGamma {
+                gamma_max: gamma,
+                reason: trace
+                    .last()
+                    .and_then(|t| t.failure.clone())
+                    .expect("infeasible tests name their failure"),
+            });
+        }
+        gamma = (2.0 * gamma).min(opts.gamma_max);
+    };
+    // If the start was feasible, walk down by halving until infeasible (or the D11 bound).
+    let floor = bound;
+    while lo.is_none() && trace.len() < opts.max_tests {
+        let g = 0.5 * hi;
+        if g <= floor * (1.0 + opts.tol) || hi - floor <= opts.tol * hi {
+            break;
+        }
+        match test(g, &mut trace)? {
+            Some(s) => {
+                hi = g;
+                best = s;
+            }
+            None => lo = Some(g),
+        }
+    }
+    // Bisection.
+    loop {
+        let l = lo.unwrap_or(floor);
+        if hi - l <= opts.tol * hi || trace.len() >= opts.max_tests {
+            break;
+        }
+        let mid = if l > 0.0 { (l * hi).sqrt() } else { 0.5 * hi };
+        match test(mid, &mut trace)? {
+            Some(s) => {
+                hi = mid;
+                best = s;
+            }
+            None => lo = Some(mid),
+        }
+    }
+    let bracket = (lo.or((floor > 0.0).then_some(floor)), hi);
+    let sol = if opts.backoff > 1.0 {
+        let g = opts.backoff * hi;
+        match test(g, &mut trace)? {
+            Some(s) => s,
+            None => best,
+        }
+    } else {
+        best
+    };
+    prep.finish(sol, bracket, trace, opts)
+}
+
+/// Mixed-sensitivity synthesis (MATLAB `mixsyn`): [`weights::augw_with`] then
+/// [`hinfsyn`] with the augmented plant's partition. Minimises
+/// `‖[W1·S; W2·K·S; W3·T]‖∞` (r only) or the paper's eq. (24) norm.
+///
+/// # Errors
+/// [`Error::Weights`] for invalid weights; as [`hinfsyn_plant`].
+pub fn mixsyn(
+    g: &StateSpace,
+    w1: Option<&StateSpace>,
+    w2: Option<&StateSpace>,
+    w3: Option<&StateSpace>,
+    exogenous: weights::Exogenous,
+    opts: &HinfsynOptions,
+) -> Result<HinfSynthesis> {
+    let aug = weights::augw_with(g, w1, w2, w3, exogenous)?;
+    hinfsyn(&aug.plant, aug.nmeas, aug.ncon, opts)
+}
