@@ -100,3 +100,19 @@ def stable_system(seed, n, m, p, with_d):
     c = rng.mat(p, n)
     d = rng.mat(p, m) if with_d else np.zeros((p, m))
     return a, b, c, d
+
+
+def hinf_plant(seed, n, dims, with_d11):
+    """testkit::hinf_plant: A = rand(n,n)*2/sqrt(n) - I, B1, B2, C1, C2, D12, D21
+    uniform, D11 = rand/2 or 0, D22 = 0. Returns [A, B1, B2, C1, C2, D11, D12, D21, D22]."""
+    m1, m2, p1, p2 = dims
+    rng = Rng(seed)
+    a = rng.mat(n, n) * (2.0 / np.sqrt(n)) - np.eye(n)
+    b1 = rng.mat(n, m1)
+    b2 = rng.mat(n, m2)
+    c1 = rng.mat(p1, n)
+    c2 = rng.mat(p2, n)
+    d12 = rng.mat(p1, m2)
+    d21 = rng.mat(p2, m1)
+    d11 = rng.mat(p1, m1) * 0.5 if with_d11 else np.zeros((p1, m1))
+    return [a, b1, b2, c1, c2, d11, d12, d21, np.zeros((p2, m2))]

@@ -34,12 +34,12 @@ pub enum Infeasibility {
     },
     /// X∞ is not positive semidefinite.
     XIndefinite {
-        /// Its smallest eigenvalue relative to its largest magnitude.
+        /// Its smallest eigenvalue relative to its scale (see `GammaTest::x_min_eig`).
         min_eigenvalue: f64,
     },
     /// Y∞ is not positive semidefinite.
     YIndefinite {
-        /// Its smallest eigenvalue relative to its largest magnitude.
+        /// Its smallest eigenvalue relative to its scale.
         min_eigenvalue: f64,
     },
     /// The coupling condition ρ(X∞Y∞) < γ² fails.
@@ -73,11 +73,11 @@ impl std::fmt::Display for Infeasibility {
             ),
             Self::XIndefinite { min_eigenvalue } => write!(
                 f,
-                "X∞ is not positive semidefinite (smallest eigenvalue {min_eigenvalue:.3e} of its largest)"
+                "X∞ is not positive semidefinite (smallest eigenvalue {min_eigenvalue:.3e} of its scale)"
             ),
             Self::YIndefinite { min_eigenvalue } => write!(
                 f,
-                "Y∞ is not positive semidefinite (smallest eigenvalue {min_eigenvalue:.3e} of its largest)"
+                "Y∞ is not positive semidefinite (smallest eigenvalue {min_eigenvalue:.3e} of its scale)"
             ),
             Self::Coupling { rho, gamma2 } => {
                 write!(f, "ρ(X∞Y∞) = {rho:.6e} is not below γ² = {gamma2:.6e}")

@@ -32,8 +32,9 @@ pub struct GammaTest {
     pub gamma: f64,
     /// Whether every test passed.
     pub feasible: bool,
-    /// Smallest eigenvalue of X∞ over its largest magnitude (≥ −psd_tol to pass), when X∞
-    /// was computed.
+    /// Smallest eigenvalue of X∞ relative to its scale (≥ −psd_tol to pass), when X∞ was
+    /// computed. The scale is the larger of its largest eigenvalue magnitude and the size
+    /// the Riccati data imply, so a solution that is 0 up to rounding passes.
     pub x_min_eig: Option<f64>,
     /// The same for Y∞.
     pub y_min_eig: Option<f64>,
@@ -112,8 +113,13 @@ fn cols(m: &Mat<f64>, c0: usize, c1: usize) -> Mat<f64> {
     m.as_ref().submatrix(0, c0, m.nrows(), c1 - c0).to_owned()
 }
 
-/// Smallest eigenvalue of a symmetric matrix over its largest magnitude (0 for X = 0).
-fn relative_min_eig(x: &Mat<f64>) -> Result<f64> {
+/// Smallest eigenvalue of the symmetric solution X of `AᵀX + XA − XGX + Q = 0` relative to
+/// its scale: the larger of its largest eigenvalue magnitude and the size the data imply,
+/// `q/(a + sqrt(q·g))` (the scalar Riccati solution) with `q` the norm of the positive term
+/// that forms Q (C1ᵀC1 or B1B1ᵀ), `a = ‖A‖_F`, `g = ‖G‖_F`. A solution that should be 0
+/// (Q = 0 up to rounding) is rounding noise of either sign, and must not read as
+/// "indefinite, smallest eigenvalue −1 of its largest".
+fn relative_min_eig(x: &Mat<f64>, q: f64, a: f64, g: f64) -> Result<f64> {
     if x.nrows() == 0 {
         return Ok(0.0);
     }
@@ -124,8 +130,11 @@ fn relative_min_eig(x: &Mat<f64>) -> Result<f64> {
                 what: "symmetric eigenvalues of a Riccati solution",
                 iterations: 0,
             })?;
-    let big = ev.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-    Ok(if big == 0.0 { 0.0 } else { ev[0] / big })
+    let big = ev.iter().fold(0.0f64, |acc, v| acc.max(v.abs()));
+    let denom = a + (q * g).sqrt();
+    let natural = if denom > 0.0 { q / denom } else { 0.0 };
+    let scale = big.max(natural);
+    Ok(if scale == 0.0 { 0.0 } else { ev[0] / scale })
 }
 
 impl Core {
@@ -205,7 +214,7 @@ impl Core {
             }
             Err(e) => return Err(e.into()),
         };
-        let xe = relative_min_eig(&x)?;
+        let xe = relative_min_eig(&x, p.c1.squared_norm_l2(), ax.norm_l2(), gx.norm_l2())?;
         t.x_min_eig = Some(xe);
         if xe < -psd_tol {
             return fail(t, Infeasibility::XIndefinite { min_eigenvalue: xe });
@@ -232,7 +241,7 @@ impl Core {
             }
             Err(e) => return Err(e.into()),
         };
-        let ye = relative_min_eig(&y)?;
+        let ye = relative_min_eig(&y, p.b1.squared_norm_l2(), ay.norm_l2(), gy.norm_l2())?;
         t.y_min_eig = Some(ye);
         if ye < -psd_tol {
             return fail(t, Infeasibility::YIndefinite { min_eigenvalue: ye });

@@ -18,6 +18,11 @@ pub struct HinfsynOptions {
     pub gamma_start: Option<f64>,
     /// The largest γ tried before giving up (default 1e8).
     pub gamma_max: f64,
+    /// The smallest γ the iteration refines to (default: 1e-9 times the first feasible γ);
+    /// when every γ down to it is feasible, the controller is built there and
+    /// `gamma_bracket` has no infeasible end. Problems whose achievable norm tends to 0
+    /// would otherwise halve γ into underflow.
+    pub gamma_min: Option<f64>,
     /// The controller is built at `backoff·γ_feasible` (default 1.0: at the best feasible γ
     /// found). A value such as 1.01 trades 1 % of performance for a better conditioned
     /// controller near the optimum, as MATLAB and RAOC do.
@@ -25,7 +30,7 @@ pub struct HinfsynOptions {
     /// Bound on γ-tests (default 200; bisection to 1e-6 needs about 25).
     pub max_tests: usize,
     /// X∞, Y∞ count as positive semidefinite when their smallest eigenvalue is at least
-    /// `−psd_tol` times their largest magnitude (default 1e-8).
+    /// `−psd_tol` times their scale (default 1e-8; see [`GammaTest::x_min_eig`]).
     pub psd_tol: f64,
     /// Options of the two Riccati solves (the imaginary-axis tolerance in particular).
     pub are: riccati::AreOptions,
@@ -44,6 +49,7 @@ impl Default for HinfsynOptions {
             tol: 1e-6,
             gamma_start: None,
             gamma_max: 1e8,
+            gamma_min: None,
             backoff: 1.0,
             max_tests: 200,
             psd_tol: 1e-8,
@@ -271,7 +277,9 @@ pub fn hinfsyn(
 ///    bisected (geometrically once a positive lower bound is known) until
 ///    `γ_feasible − γ_infeasible ≤ tol·γ_feasible`; at most `max_tests` γ-tests;
 /// 4. the central controller is built at `backoff·γ_feasible` and mapped back;
-/// 5. it is verified: lft(P, K) stable and ‖lft(P, K)‖∞ ≤ γ(1 + verify_tol).
+/// 5. it is verified: lft(P, K) stable and ‖lft(P, K)‖∞ ≤ γ(1 + verify_tol). When
+///    rounding in the near-optimal controller lifts the norm above that, the controller is
+///    rebuilt at γ·(1 + 2ʲ·tol), j = 1..=6, and the returned `gamma` says which γ it is.
 ///
 /// # Errors
 /// Assumption violations ([`Error::NotStabilisable`], [`Error::D12RankDeficient`],
@@ -317,8 +325,10 @@ pub fn hinfsyn_plant(p: &GeneralizedPlant, opts: &HinfsynOptions) -> Result<Hinf
         }
         gamma = (2.0 * gamma).min(opts.gamma_max);
     };
-    // If the start was feasible, walk down by halving until infeasible (or the D11 bound).
-    let floor = bound;
+    // If the start was feasible, walk down by halving until infeasible, or to the D11
+    // bound, or to `gamma_min` (a problem whose achievable norm tends to 0, such as an
+    // invertible minimum-phase P12 and P21, would otherwise halve γ into underflow).
+    let floor = bound.max(opts.gamma_min.unwrap_or(GAMMA_MIN_RELATIVE * hi));
     while lo.is_none() && trace.len() < opts.max_tests {
         let g = 0.5 * hi;
         if g <= floor * (1.0 + opts.tol) || hi - floor <= opts.tol * hi {
@@ -347,7 +357,7 @@ pub fn hinfsyn_plant(p: &GeneralizedPlant, opts: &HinfsynOptions) -> Result<Hinf
             None => lo = Some(mid),
         }
     }
-    let bracket = (lo.or((floor > 0.0).then_some(floor)), hi);
+    let bracket = (lo.or((bound > 0.0).then_some(bound)), hi);
     let sol = if opts.backoff > 1.0 {
         let g = opts.backoff * hi;
         match test(g, &mut trace)? {
@@ -357,8 +367,43 @@ pub fn hinfsyn_plant(p: &GeneralizedPlant, opts: &HinfsynOptions) -> Result<Hinf
     } else {
         best
     };
-    prep.finish(sol, bracket, trace, opts)
+    // Within the tolerance of the optimum the central controller is ill-conditioned
+    // (I − γ⁻²YX or X nearly singular), and rounding can lift ‖lft(P, K)‖∞ a hair above
+    // γ. Then the controller is rebuilt at γ·(1 + 2ʲ·tol), j = 1..=RETRIES, and the first
+    // that verifies is returned with its γ (an unstable loop is an error at once).
+    let mut sol = sol;
+    let mut j = 0;
+    loop {
+        let trace_now = trace.clone();
+        match prep.finish(sol, bracket, trace_now, opts) {
+            Err(Error::Verification { reason, .. })
+                if j < RETRIES && reason.starts_with(NORM_ABOVE_GAMMA) =>
+            {
+                j += 1;
+                let g = hi * opts.backoff * (1.0 + f64::from(1u32 << j) * opts.tol);
+                sol = match test(g, &mut trace)? {
+                    Some(s) => s,
+                    None => {
+                        return Err(Error::Verification {
+                            gamma: g,
+                            reason: "γ above a verified feasible γ tested infeasible".into(),
+                        })
+                    }
+                };
+            }
+            other => return other,
+        }
+    }
 }
+
+/// Default `gamma_min`, relative to the first feasible γ.
+const GAMMA_MIN_RELATIVE: f64 = 1e-9;
+
+/// Rebuilds of a near-optimal controller that failed the norm check (see [`hinfsyn_plant`]).
+const RETRIES: u32 = 6;
+
+/// The start of the verification message for a closed-loop norm above γ.
+const NORM_ABOVE_GAMMA: &str = "‖lft(P, K)‖∞";
 
 /// Mixed-sensitivity synthesis (MATLAB `mixsyn`): [`weights::augw_with`] then
 /// [`hinfsyn`] with the augmented plant's partition. Minimises

@@ -176,3 +176,31 @@ pub fn stable_system(
     };
     (a, b, c, d)
 }
+
+/// A random generalized plant for H∞ synthesis, rebuilt from `seed` (Python twin
+/// `tests/reference/rng.py::hinf_plant`): A = rand(n,n)·2/√n − I (spectral radius of the
+/// random part about 1.15, so a few modes may be unstable), B1 n×m1, B2 n×m2, C1 p1×n, C2 p2×n, D12 p1×m2, D21 p2×m1 uniform in
+/// [−1, 1) (full rank, no jω-axis zeros, generically), D11 = rand(p1,m1)/2 when `with_d11`
+/// else 0, D22 = 0. Draw order: A, B1, B2, C1, C2, D12, D21, D11.
+#[allow(clippy::type_complexity)]
+pub fn hinf_plant(
+    seed: u64,
+    n: usize,
+    (m1, m2, p1, p2): (usize, usize, usize, usize),
+    with_d11: bool,
+) -> [Mat<f64>; 9] {
+    let mut rng = Rng::new(seed);
+    let a = rng.mat(n, n) * faer::Scale(2.0 / (n as f64).sqrt()) - Mat::<f64>::identity(n, n);
+    let b1 = rng.mat(n, m1);
+    let b2 = rng.mat(n, m2);
+    let c1 = rng.mat(p1, n);
+    let c2 = rng.mat(p2, n);
+    let d12 = rng.mat(p1, m2);
+    let d21 = rng.mat(p2, m1);
+    let d11 = if with_d11 {
+        rng.mat(p1, m1) * faer::Scale(0.5)
+    } else {
+        Mat::zeros(p1, m1)
+    };
+    [a, b1, b2, c1, c2, d11, d12, d21, Mat::zeros(p2, m2)]
+}

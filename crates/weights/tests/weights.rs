@@ -1,0 +1,170 @@
+//! makeweight against MATLAB's documented example and its defining constraints; augw against
+//! its defining block formula, evaluated frequency by frequency from G and the weights.
+
+use faer::{c64, Mat};
+use lti::{freqresp, StateSpace};
+use weights::{augw, augw_with, makeweight, makeweight_with, Error, Exogenous};
+
+fn at(sys: &StateSpace, w: f64) -> Mat<c64> {
+    freqresp(sys, &[w]).unwrap().remove(0)
+}
+
+#[test]
+fn makeweight_matches_the_matlab_example() {
+    // MATLAB: makeweight(100, 10, 0.1) = (0.1 s + 9.95)/(s + 0.0995) (rounded display).
+    let w = makeweight(100.0, 10.0, 0.1).unwrap();
+    let t = w.to_tf().unwrap();
+    let (num, den) = (t.num(0, 0).to_vec(), t.den(0, 0).to_vec());
+    let wp = 10.0 * (0.99f64 / 9999.0).sqrt();
+    assert!((den[0] - 1.0).abs() < 1e-14 && (den[1] - wp).abs() < 1e-14);
+    assert!((num[0] - 0.1).abs() < 1e-14 && (num[1] - 100.0 * wp).abs() < 1e-12);
+    assert!((wp - 0.0995).abs() < 5e-5);
+    assert!((at(&w, 10.0)[(0, 0)].norm() - 1.0).abs() < 1e-13);
+}
+
+#[test]
+fn makeweight_meets_its_constraints_at_every_order() {
+    for order in 1..=5 {
+        for (dc, freq, mag, hf) in [
+            (100.0, 3.0, 1.0, 0.1),
+            (0.01, 20.0, 0.5, 10.0),
+            (10.0, 1.0, 2.0, 0.0),
+        ] {
+            let w = makeweight_with(dc, freq, mag, hf, order).unwrap();
+            assert_eq!(w.nstates(), order);
+            let g0 = lti::dcgain(&w).unwrap()[(0, 0)];
+            assert!((g0 - dc).abs() <= 1e-12 * dc, "order {order}: W(0) = {g0}");
+            assert!((w.d()[(0, 0)] - hf).abs() <= 1e-12 * dc.max(hf));
+            let gm = at(&w, freq)[(0, 0)].norm();
+            assert!(
+                (gm - mag).abs() <= 1e-12 * mag,
+                "order {order}: |W(jf)| = {gm}"
+            );
+            // Monotone gain between dc and hf.
+            let grid = lti::logspace(-4.0, 4.0, 200);
+            let mags: Vec<f64> = freqresp(&w, &grid)
+                .unwrap()
+                .iter()
+                .map(|g| g[(0, 0)].norm())
+                .collect();
+            let up = hf > dc;
+            for p in mags.windows(2) {
+                assert!(if up {
+                    p[1] >= p[0] * (1.0 - 1e-12)
+                } else {
+                    p[1] <= p[0] * (1.0 + 1e-12)
+                });
+            }
+            assert!(lti::is_stable(&w).unwrap());
+        }
+    }
+}
+
+#[test]
+fn makeweight_rejects_bad_gains() {
+    assert!(makeweight(0.1, 10.0, 100.0).is_ok());
+    assert!(matches!(
+        makeweight(2.0, 10.0, 3.0),
+        Err(Error::GainOrdering { .. })
+    ));
+    assert!(matches!(
+        makeweight(1.0, 10.0, 0.1),
+        Err(Error::GainOrdering { .. })
+    ));
+    assert!(matches!(
+        makeweight(100.0, -1.0, 0.1),
+        Err(Error::NotPositive { name: "freq", .. })
+    ));
+    assert!(matches!(
+        makeweight(f64::NAN, 1.0, 0.1),
+        Err(Error::NotPositive { name: "dc", .. })
+    ));
+    assert!(matches!(
+        makeweight_with(100.0, 1.0, 1.0, 0.1, 0),
+        Err(Error::NotPositive { name: "order", .. })
+    ));
+}
+
+fn tf_ss(num: &[f64], den: &[f64]) -> StateSpace {
+    lti::tf(num, den).unwrap().to_ss().unwrap()
+}
+
+#[test]
+fn augw_is_the_defining_block_matrix() {
+    let g = tf_ss(&[0.0095], &[1.0, 0.96, 0.3]);
+    let w1 = tf_ss(&[10.0], &[100.0, 1.0]);
+    let w2 = tf_ss(&[1e-3], &[1.0]);
+    let w3 = tf_ss(&[1.0, 550.0], &[300.0, 800.0]);
+    let r = augw(&g, Some(&w1), Some(&w2), Some(&w3)).unwrap();
+    assert_eq!(r.inputs, ["r", "u"]);
+    assert_eq!(r.outputs, ["W1·e", "W2·u", "W3·y", "e"]);
+    let rdn = augw_with(
+        &g,
+        Some(&w1),
+        Some(&w2),
+        Some(&w3),
+        Exogenous::ReferenceDisturbanceNoise,
+    )
+    .unwrap();
+    assert_eq!(rdn.inputs, ["r", "d", "n", "u"]);
+    assert_eq!((rdn.nmeas, rdn.ncon), (1, 1));
+    assert_eq!(rdn.plant.nstates(), 4);
+    for w in [0.003, 0.1, 1.0, 7.0, 300.0] {
+        let (gv, a, b, c) = (
+            at(&g, w)[(0, 0)],
+            at(&w1, w)[(0, 0)],
+            at(&w2, w)[(0, 0)],
+            at(&w3, w)[(0, 0)],
+        );
+        let one = c64::new(1.0, 0.0);
+        let zero = c64::new(0.0, 0.0);
+        // MATLAB augw: [W1, −W1G; 0, W2; 0, W3G; I, −G].
+        let want = [[a, -a * gv], [zero, b], [zero, c * gv], [one, -gv]];
+        let got = at(&r.plant, w);
+        for i in 0..4 {
+            for j in 0..2 {
+                assert!((got[(i, j)] - want[i][j]).norm() <= 1e-12 * (1.0 + want[i][j].norm()));
+            }
+        }
+        // The paper's eq. (24): [W1, −W1G, −W1, −W1G; 0, 0, 0, W2; 0, W3G, 0, W3G; I, −G, −I, −G].
+        let want = [
+            [a, -a * gv, -a, -a * gv],
+            [zero, zero, zero, b],
+            [zero, c * gv, zero, c * gv],
+            [one, -gv, -one, -gv],
+        ];
+        let got = at(&rdn.plant, w);
+        for i in 0..4 {
+            for j in 0..4 {
+                assert!((got[(i, j)] - want[i][j]).norm() <= 1e-12 * (1.0 + want[i][j].norm()));
+            }
+        }
+    }
+}
+
+#[test]
+fn augw_repeats_siso_weights_and_validates() {
+    // A 2×2 plant with a SISO W1: W1·I₂.
+    let g = StateSpace::new(
+        Mat::from_fn(2, 2, |i, j| if i == j { -1.0 - i as f64 } else { 0.0 }),
+        Mat::identity(2, 2),
+        Mat::from_fn(2, 2, |i, j| (1 + i + j) as f64),
+        Mat::zeros(2, 2),
+    )
+    .unwrap();
+    let w1 = tf_ss(&[1.0], &[1.0, 0.1]);
+    let r = augw(&g, Some(&w1), None, None).unwrap();
+    assert_eq!(r.outputs, ["W1·e[1]", "W1·e[2]", "e[1]", "e[2]"]);
+    assert_eq!(r.plant.nstates(), 4);
+    assert!(matches!(augw(&g, None, None, None), Err(Error::NoWeights)));
+    let unstable = tf_ss(&[1.0], &[1.0, 0.0]);
+    match augw(&g, Some(&unstable), None, None) {
+        Err(Error::UnstableWeight { name: "W1", pole }) => assert_eq!(pole.re, 0.0),
+        other => panic!("{other:?}"),
+    }
+    let wrong = StateSpace::gain(Mat::identity(3, 3)).unwrap();
+    assert!(matches!(
+        augw(&g, None, Some(&wrong), None),
+        Err(Error::Size { name: "W2", .. })
+    ));
+}
