@@ -1,9 +1,11 @@
 //! hinf-toolkit: pure-Rust robust control.
 //!
 //! This root crate re-exports the member crates so one dependency brings the whole toolkit:
-//! [`riccati`] (real Schur form, Riccati, Lyapunov and Sylvester equations) and [`lti`] (models,
-//! interconnection, frequency response, margins, norms). The weights, H∞ synthesis and guidance
-//! crates join as they land.
+//! [`riccati`] (real Schur form, Riccati, Lyapunov and Sylvester equations), [`lti`] (models,
+//! interconnection, frequency response, margins, norms), [`weights`] (makeweight, augw) and
+//! [`hinf`] (γ-iterating H∞ synthesis). The guidance crate joins when it lands.
 
+pub use hinf;
 pub use lti;
 pub use riccati;
+pub use weights;

@@ -11,6 +11,17 @@
 //! the closed loop is `lft(P, K)`. For mixed sensitivity, y is the error e = r − y_G, so K is
 //! the usual negative-feedback compensator of G.
 //!
+//! # An integrator in the plant
+//!
+//! With MATLAB's r-only augmentation (`weights::augw`) an exact integrator of G is a pole
+//! on the imaginary axis that the exogenous input r cannot reach: the Y∞ Riccati equation
+//! has no stabilising solution for any γ, and [`check_assumptions`] reports
+//! [`Error::ImaginaryAxisPole`] naming s = 0. Two remedies: augment with a disturbance at
+//! the plant input, as the paper does (`weights::Exogenous::ReferenceDisturbanceNoise`, its
+//! eq. 24), which reaches every plant mode; or move the pole slightly into the left half
+//! plane (1/s → 1/(s + ε) with ε well below the bandwidth, e.g. 1e-4), the usual MATLAB
+//! practice: a stable mode need not be reachable.
+//!
 //! # Example: the paper's depth controller
 //! ```
 //! use hinf::{hinfsyn_at, HinfsynOptions};
