@@ -53,5 +53,6 @@ pub use error::{Error, Infeasibility, Result};
 pub use gamma::GammaTest;
 pub use plant::GeneralizedPlant;
 pub use synth::{
-    hinfsyn, hinfsyn_at, hinfsyn_plant, hinfsyn_plant_at, mixsyn, HinfSynthesis, HinfsynOptions,
+    hinfsyn, hinfsyn_at, hinfsyn_plant, hinfsyn_plant_at, hinfsyn_plant_observed, mixsyn,
+    HinfSynthesis, HinfsynOptions,
 };

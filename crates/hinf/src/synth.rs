@@ -286,11 +286,26 @@ pub fn hinfsyn(
 /// [`Error::ImaginaryAxisPole`], …); [`Error::NoFeasibleGamma`]; [`Error::Verification`];
 /// [`Error::InvalidOption`].
 pub fn hinfsyn_plant(p: &GeneralizedPlant, opts: &HinfsynOptions) -> Result<HinfSynthesis> {
+    hinfsyn_plant_observed(p, opts, &mut |_| {})
+}
+
+/// [`hinfsyn_plant`], calling `observer` with each γ-test as soon as it is done (a CLI
+/// prints the iteration table as it runs, like MATLAB's display).
+///
+/// # Errors
+/// As [`hinfsyn_plant`].
+pub fn hinfsyn_plant_observed(
+    p: &GeneralizedPlant,
+    opts: &HinfsynOptions,
+    observer: &mut dyn FnMut(&GammaTest),
+) -> Result<HinfSynthesis> {
     let prep = prepare(p, opts)?;
     let bound = prep.core.d11_bound;
     let mut trace = Vec::new();
+    let observer = std::cell::RefCell::new(observer);
     let test = |gamma: f64, trace: &mut Vec<GammaTest>| -> Result<Option<Solution>> {
         let (t, s) = prep.core.test(gamma, &opts.are, opts.psd_tol)?;
+        (observer.borrow_mut())(&t);
         trace.push(t);
         Ok(s)
     };
