@@ -313,7 +313,8 @@ pub fn hinfsyn_plant_observed(
     let mut gamma = opts
         .gamma_start
         .unwrap_or_else(|| (2.0 * bound).max(1.0))
-        .max(bound * (1.0 + opts.tol));
+        .max(bound * (1.0 + opts.tol))
+        .min(opts.gamma_max);
     // Upper bound by doubling.
     let (mut hi, mut best) = loop {
         if trace.len() >= opts.max_tests {

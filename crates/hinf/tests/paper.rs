@@ -84,10 +84,16 @@ fn r_only_augmentation_with_the_integrator_names_the_pole() {
 #[test]
 fn r_only_augmentation_works_once_the_integrator_is_moved_off_the_axis() {
     // The documented remedy: 1/s → 1/(s + 1e-4).
-    let g = lti::tf(&[0.0095], &[1.0, 0.96 + 1e-4, 0.96e-4]).unwrap().to_ss().unwrap();
+    let g = lti::tf(&[0.0095], &[1.0, 0.96 + 1e-4, 0.96e-4])
+        .unwrap()
+        .to_ss()
+        .unwrap();
     let w1 = lti::tf(&[10.0], &[100.0, 1.0]).unwrap().to_ss().unwrap();
     let w2 = lti::tf(&[1e-3], &[1.0]).unwrap().to_ss().unwrap();
-    let w3 = lti::tf(&[1.0, 550.0], &[300.0, 800.0]).unwrap().to_ss().unwrap();
+    let w3 = lti::tf(&[1.0, 550.0], &[300.0, 800.0])
+        .unwrap()
+        .to_ss()
+        .unwrap();
     let p = augw_with(&g, Some(&w1), Some(&w2), Some(&w3), Exogenous::Reference).unwrap();
     let syn = hinfsyn(&p.plant, p.nmeas, p.ncon, &HinfsynOptions::default()).unwrap();
     assert!(lti::is_stable(&syn.closed_loop).unwrap());

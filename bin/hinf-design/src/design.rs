@@ -1,0 +1,383 @@
+//! The design job: load, augment, synthesise, and assemble the result.
+
+use crate::input::{self, rows};
+use anyhow::{Context, Result};
+use faer::c64;
+use hinf::{GammaTest, HinfSynthesis, HinfsynOptions};
+use lti::StateSpace;
+use serde_json::{json, Value};
+use std::path::PathBuf;
+use std::time::Instant;
+use weights::Exogenous;
+
+/// What the design is made from.
+// One value per run: the size difference between the variants does not matter.
+#[allow(clippy::large_enum_variant)]
+pub enum Problem {
+    /// A plant G and weights (mixed sensitivity).
+    Mixed {
+        g: StateSpace,
+        w: Box<[Option<StateSpace>; 3]>,
+        exogenous: Exogenous,
+    },
+    /// A generalized plant with its partition.
+    Generalized { p: Box<hinf::GeneralizedPlant> },
+}
+
+/// Loads the problem from the command-line files.
+pub fn load(
+    plant: Option<&PathBuf>,
+    weights_path: Option<&PathBuf>,
+    generalized: Option<&PathBuf>,
+    nmeas: Option<usize>,
+    ncon: Option<usize>,
+    exogenous: Exogenous,
+) -> Result<(Problem, usize, usize)> {
+    if let Some(path) = generalized {
+        let file = path.display().to_string();
+        let p = input::generalized(&input::read_json(path)?, &file)?;
+        let (nmeas, ncon) = (nmeas.unwrap_or(0), ncon.unwrap_or(0));
+        if nmeas != p.p2() || ncon != p.m2() {
+            anyhow::bail!(
+                "{file}: C2 has {} row(s) and B2 {} column(s), so --nmeas {} --ncon {} are \
+                 required (got --nmeas {nmeas} --ncon {ncon})",
+                p.p2(),
+                p.m2(),
+                p.p2(),
+                p.m2()
+            );
+        }
+        return Ok((Problem::Generalized { p: Box::new(p) }, nmeas, ncon));
+    }
+    let plant =
+        plant.context("give --plant G.json and --weights W.json, or --generalized P.json")?;
+    let weights_path = weights_path.context("--plant needs --weights W.json (W1, W2, W3)")?;
+    let g = input::model(&input::read_json(plant)?, &plant.display().to_string())?;
+    let w = input::weights_file(
+        &input::read_json(weights_path)?,
+        &weights_path.display().to_string(),
+    )?;
+    let (ny, nu) = (g.noutputs(), g.ninputs());
+    Ok((
+        Problem::Mixed {
+            g,
+            w: Box::new(w),
+            exogenous,
+        },
+        ny,
+        nu,
+    ))
+}
+
+/// A finished design and what the summary, JSON and report need.
+pub struct Design {
+    pub syn: HinfSynthesis,
+    pub seconds: f64,
+    pub problem: Problem,
+    pub channels: Option<(Vec<String>, Vec<String>)>,
+}
+
+/// Synthesis options from the command line.
+pub struct Settings {
+    pub gamma: Option<f64>,
+    pub tol: Option<f64>,
+    pub gamma_max: Option<f64>,
+}
+
+/// Runs the synthesis; `observer` sees each γ-test as it is made.
+pub fn synthesise(
+    problem: Problem,
+    nmeas: usize,
+    ncon: usize,
+    s: &Settings,
+    observer: &mut dyn FnMut(&GammaTest),
+) -> std::result::Result<Design, hinf::Error> {
+    let mut opts = HinfsynOptions::default();
+    if let Some(t) = s.tol {
+        opts.tol = t;
+    }
+    if let Some(g) = s.gamma_max {
+        opts.gamma_max = g;
+    }
+    let (p, channels) = match &problem {
+        Problem::Mixed { g, w, exogenous } => {
+            let aug =
+                weights::augw_with(g, w[0].as_ref(), w[1].as_ref(), w[2].as_ref(), *exogenous)?;
+            (
+                hinf::GeneralizedPlant::from_ss(&aug.plant, aug.nmeas, aug.ncon)?,
+                Some((aug.inputs, aug.outputs)),
+            )
+        }
+        Problem::Generalized { p } => ((**p).clone(), None),
+    };
+    let _ = (nmeas, ncon);
+    let start = Instant::now();
+    let syn = match s.gamma {
+        Some(gamma) => {
+            let syn = hinf::hinfsyn_plant_at(&p, gamma, &opts)?;
+            if let Some(t) = syn.trace.first() {
+                observer(t);
+            }
+            syn
+        }
+        None => hinf::hinfsyn_plant_observed(&p, &opts, observer)?,
+    };
+    let seconds = start.elapsed().as_secs_f64();
+    Ok(Design {
+        syn,
+        seconds,
+        problem,
+        channels,
+    })
+}
+
+fn cpx(v: &[c64]) -> Vec<[f64; 2]> {
+    v.iter().map(|z| [z.re, z.im]).collect()
+}
+
+fn finite(x: f64) -> Value {
+    if x.is_finite() {
+        json!(x)
+    } else {
+        Value::Null
+    }
+}
+
+/// The loop quantities of a mixed-sensitivity design (SISO plant): L = G·K and its margins.
+pub struct LoopInfo {
+    pub l: StateSpace,
+    pub margins: lti::Margins,
+}
+
+pub fn loop_info(d: &Design) -> Result<Option<LoopInfo>> {
+    let Problem::Mixed { g, .. } = &d.problem else {
+        return Ok(None);
+    };
+    let l = lti::series(&d.syn.k, g)?;
+    if l.ninputs() != 1 || l.noutputs() != 1 {
+        return Ok(None);
+    }
+    let margins = lti::margin(&l)?;
+    Ok(Some(LoopInfo { l, margins }))
+}
+
+/// A SISO transfer function (monic denominator) and its zero-pole-gain form.
+pub type SisoForms = (Vec<f64>, Vec<f64>, lti::Zpk);
+
+/// The controller's transfer function (monic denominator) and zero-pole-gain form, SISO.
+pub fn controller_tf(k: &StateSpace) -> Result<Option<SisoForms>> {
+    if k.ninputs() != 1 || k.noutputs() != 1 {
+        return Ok(None);
+    }
+    let t = k.to_tf()?;
+    let (num, den) = (t.num(0, 0), t.den(0, 0));
+    let lead = den[0];
+    let num: Vec<f64> = num.iter().map(|v| v / lead).collect();
+    let den: Vec<f64> = den.iter().map(|v| v / lead).collect();
+    Ok(Some((num, den, k.to_zpk()?)))
+}
+
+fn trace_row(t: &GammaTest) -> Value {
+    json!({
+        "gamma": t.gamma,
+        "feasible": t.feasible,
+        "x_min_eig": t.x_min_eig.map(finite),
+        "y_min_eig": t.y_min_eig.map(finite),
+        "rho_ratio": t.rho_ratio.map(finite),
+        "failure": t.failure.as_ref().map(|f| f.to_string()),
+    })
+}
+
+/// The result JSON of the CLI contract.
+pub fn result_json(d: &Design) -> Result<Value> {
+    let syn = &d.syn;
+    let (a, b, c, dd) = (syn.k.a(), syn.k.b(), syn.k.c(), syn.k.d());
+    let poles = lti::poles(&syn.closed_loop)?;
+    let stable = poles.iter().all(|p| p.re < 0.0);
+    let tf = controller_tf(&syn.k)?;
+    let margins = loop_info(d)?.map(|li| {
+        json!({
+            "gain_margin": li.margins.gain_margin.map(finite),
+            "gain_margin_db": li.margins.gain_margin_db().map(finite),
+            "phase_crossover": li.margins.phase_crossover.map(finite),
+            "phase_margin_deg": li.margins.phase_margin_deg.map(finite),
+            "gain_crossover": li.margins.gain_crossover.map(finite),
+        })
+    });
+    let mut out = json!({
+        "gamma": syn.gamma,
+        "gamma_bracket": match syn.gamma_bracket {
+            (lo, hi) if syn.trace.len() > 1 || lo.is_some() => json!([lo, hi]),
+            _ => Value::Null,
+        },
+        "controller": {"A": rows(a), "B": rows(b), "C": rows(c), "D": rows(dd)},
+        "order": syn.k.nstates(),
+        "closed_loop": {
+            "hinf_norm": syn.closed_loop_norm,
+            "stable": stable,
+            "poles": cpx(&poles),
+        },
+        "iterations": syn.trace.iter().map(trace_row).collect::<Vec<_>>(),
+        "timing": {"synthesis_seconds": d.seconds},
+        "assumptions": syn.assumptions.checked,
+        "margins": margins,
+    });
+    if let Some((num, den, zpk)) = tf {
+        out["tf"] = json!({"num": num, "den": den});
+        out["zpk"] = json!({"zeros": cpx(&zpk.zeros), "poles": cpx(&zpk.poles), "gain": zpk.gain});
+    }
+    if let Some((i, o)) = &d.channels {
+        out["channels"] = json!({"inputs": i, "outputs": o});
+    }
+    Ok(out)
+}
+
+/// A polynomial in descending powers as text, e.g. `1078 s^3 + 3912 s^2 + 2766 s + 4.031`.
+pub fn poly_text(p: &[f64]) -> String {
+    let n = p.len();
+    let mut parts: Vec<String> = Vec::new();
+    for (i, &c) in p.iter().enumerate() {
+        if c == 0.0 {
+            continue;
+        }
+        let pow = n - 1 - i;
+        let mag = c.abs();
+        let coef = if mag == 1.0 && pow > 0 {
+            String::new()
+        } else {
+            format!("{mag:.6}")
+        };
+        let term = match pow {
+            0 => coef,
+            1 => format!("{coef}{}s", if coef.is_empty() { "" } else { " " }),
+            _ => format!("{coef}{}s^{pow}", if coef.is_empty() { "" } else { " " }),
+        };
+        let sign = if c < 0.0 { "-" } else { "+" };
+        if parts.is_empty() {
+            parts.push(if c < 0.0 { format!("-{term}") } else { term });
+        } else {
+            parts.push(format!("{sign} {term}"));
+        }
+    }
+    if parts.is_empty() {
+        "0".into()
+    } else {
+        parts.join(" ")
+    }
+}
+
+fn cpx_text(z: &c64) -> String {
+    if z.im == 0.0 {
+        format!("{:.6}", z.re)
+    } else {
+        format!(
+            "{:.6} {} {:.6}j",
+            z.re,
+            if z.im < 0.0 { "-" } else { "+" },
+            z.im.abs()
+        )
+    }
+}
+
+/// The human summary.
+pub fn summary(d: &Design) -> Result<String> {
+    use std::fmt::Write;
+    let syn = &d.syn;
+    let mut s = String::new();
+    writeln!(s, "H∞ design")?;
+    match syn.gamma_bracket {
+        (lo, hi) if syn.trace.len() > 1 || lo.is_some() => {
+            let lo = lo.map_or("none found".to_string(), |l| format!("{l:.9}"));
+            writeln!(
+                s,
+                "  γ = {:.9}  (bracket: infeasible {lo}, feasible {hi:.9}; {} γ-tests)",
+                syn.gamma,
+                syn.trace.len()
+            )?;
+        }
+        _ => writeln!(
+            s,
+            "  γ = {:.9}  (fixed; central controller, no iteration)",
+            syn.gamma
+        )?,
+    }
+    writeln!(s, "  synthesis time: {:.3} ms", d.seconds * 1e3)?;
+    writeln!(
+        s,
+        "  controller order: {} ({} input(s), {} output(s))",
+        syn.k.nstates(),
+        syn.k.ninputs(),
+        syn.k.noutputs()
+    )?;
+    if let Some((num, den, zpk)) = controller_tf(&syn.k)? {
+        writeln!(s, "  K(s) = ({}) / ({})", poly_text(&num), poly_text(&den))?;
+        writeln!(
+            s,
+            "  zeros: [{}]",
+            zpk.zeros
+                .iter()
+                .map(cpx_text)
+                .collect::<Vec<_>>()
+                .join(", ")
+        )?;
+        writeln!(
+            s,
+            "  poles: [{}]",
+            zpk.poles
+                .iter()
+                .map(cpx_text)
+                .collect::<Vec<_>>()
+                .join(", ")
+        )?;
+        writeln!(s, "  gain:  {:.6}", zpk.gain)?;
+    }
+    let poles = lti::poles(&syn.closed_loop)?;
+    let stable = poles.iter().all(|p| p.re < 0.0);
+    writeln!(s, "closed loop lft(P, K)")?;
+    writeln!(s, "  stable: {}", if stable { "yes" } else { "NO" })?;
+    if let Some(n) = syn.closed_loop_norm {
+        writeln!(s, "  ‖lft(P, K)‖∞ = {n:.9}  (≤ γ·(1 + 1e-6): verified)")?;
+    }
+    writeln!(
+        s,
+        "  poles: [{}]",
+        poles.iter().map(cpx_text).collect::<Vec<_>>().join(", ")
+    )?;
+    if let Some(li) = loop_info(d)? {
+        writeln!(s, "loop L = G·K")?;
+        let m = &li.margins;
+        match (m.gain_margin, m.gain_margin_db(), m.phase_crossover) {
+            (Some(gm), Some(db), Some(w)) => {
+                writeln!(s, "  gain margin {gm:.4} ({db:.2} dB) at {w:.4} rad/s")?
+            }
+            _ => writeln!(s, "  gain margin: infinite (no phase crossover)")?,
+        }
+        match (m.phase_margin_deg, m.gain_crossover) {
+            (Some(pm), Some(w)) => writeln!(s, "  phase margin {pm:.2}° at {w:.4} rad/s")?,
+            _ => writeln!(s, "  phase margin: infinite (no gain crossover)")?,
+        }
+    }
+    writeln!(s, "assumptions checked")?;
+    for line in &syn.assumptions.checked {
+        writeln!(s, "  {line}")?;
+    }
+    Ok(s)
+}
+
+/// A γ-test as one row of the iteration table.
+pub fn trace_line(t: &GammaTest) -> String {
+    let f = |v: Option<f64>| v.map_or("      -   ".to_string(), |x| format!("{x:>10.3e}"));
+    format!(
+        "{:>16.9}  {:>4}  {}  {}  {}  {}",
+        t.gamma,
+        if t.feasible { "yes" } else { "no" },
+        f(t.x_min_eig),
+        f(t.y_min_eig),
+        f(t.rho_ratio),
+        t.failure.as_ref().map_or(String::new(), |f| f.to_string())
+    )
+}
+
+/// The header of the iteration table.
+pub const TRACE_HEADER: &str =
+    "           gamma  feas   min eig X   min eig Y  ρ(XY)/γ²  failed test";

@@ -1,0 +1,217 @@
+//! `hinf-design`: mixed-sensitivity or generalized-plant H∞ design from JSON files.
+//!
+//! Exit codes: 0 success; 1 the problem has no solution (infeasible γ, no stabilising
+//! controller, a violated assumption) with the reason; 2 bad input or usage (unreadable
+//! file, malformed JSON with line and column, wrong dimensions, non-finite numbers, an
+//! improper or unstable weight, an unknown key).
+
+mod design;
+mod input;
+mod report;
+
+use anyhow::Context;
+use clap::{Parser, ValueEnum};
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Design a verified H∞ controller from JSON files.
+///
+/// Mixed sensitivity: the plant G and the weights W1 (on S), W2 (on KS), W3 (on T):
+///
+///   hinf-design --plant examples/heave.json --weights examples/w.json --exogenous rdn
+///
+/// Generalized plant with blocks A, B1, B2, C1, C2, D11, D12, D21, D22:
+///
+///   hinf-design --generalized p.json --nmeas 1 --ncon 1
+///
+/// Models are {"A","B","C","D"}, {"num","den"} (descending powers), {"zeros","poles","gain"}
+/// or {"makeweight": {"dc","crossover","hf"}}. Exit codes: 0 success, 1 no solution
+/// (infeasible, assumption violated), 2 bad input or usage.
+#[derive(Parser, Debug)]
+#[command(
+    name = "hinf-design",
+    version,
+    verbatim_doc_comment,
+    allow_negative_numbers = true
+)]
+struct Cli {
+    /// The plant G as a JSON model (e.g. examples/heave.json).
+    #[arg(
+        long,
+        value_name = "G.json",
+        conflicts_with = "generalized",
+        requires = "weights"
+    )]
+    plant: Option<PathBuf>,
+    /// The weights {"W1", "W2", "W3"} as JSON models, each optional (e.g. examples/w.json).
+    #[arg(long, value_name = "W.json", requires = "plant")]
+    weights: Option<PathBuf>,
+    /// A generalized plant {"A","B1","B2","C1","C2","D11","D12","D21","D22"} instead of
+    /// --plant/--weights (D11 and D22 default to zero).
+    #[arg(long, value_name = "P.json", requires_all = ["nmeas", "ncon"])]
+    generalized: Option<PathBuf>,
+    /// Number of measurements (rows of C2) of --generalized.
+    #[arg(long, value_name = "M")]
+    nmeas: Option<usize>,
+    /// Number of controls (columns of B2) of --generalized.
+    #[arg(long, value_name = "N")]
+    ncon: Option<usize>,
+    /// Exogenous inputs of the mixed-sensitivity plant: `r` (MATLAB augw) or `rdn` (the
+    /// paper's eq. 24: reference, plant-input disturbance and sensor noise).
+    #[arg(long, value_enum, default_value_t = Exo::R)]
+    exogenous: Exo,
+    /// Build the central controller at this γ, without iteration (e.g. --gamma 0.9757811).
+    #[arg(long, value_name = "G")]
+    gamma: Option<f64>,
+    /// Relative γ tolerance of the iteration (default 1e-6).
+    #[arg(long, value_name = "T")]
+    tol: Option<f64>,
+    /// Largest γ tried before giving up (default 1e8).
+    #[arg(long = "gamma-max", value_name = "G")]
+    gamma_max: Option<f64>,
+    /// Write the result JSON to this file (loads back as a controller for `simulate`).
+    #[arg(long, value_name = "K.json")]
+    out: Option<PathBuf>,
+    /// Write sigma.svg, bode.svg, step.svg and index.html into this directory.
+    #[arg(long, value_name = "DIR")]
+    report: Option<PathBuf>,
+    /// Print the result JSON on stdout instead of the summary.
+    #[arg(long)]
+    json: bool,
+    /// Print the γ-iteration table as it runs, one row per γ (to stderr with --json).
+    #[arg(long)]
+    trace: bool,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum Exo {
+    /// Reference r only.
+    R,
+    /// Reference, disturbance and noise [r; d; n].
+    Rdn,
+}
+
+/// Why the run failed, with its exit code.
+enum Failure {
+    /// Exit 1.
+    NoSolution(anyhow::Error),
+    /// Exit 2.
+    BadInput(anyhow::Error),
+}
+
+impl From<anyhow::Error> for Failure {
+    fn from(e: anyhow::Error) -> Self {
+        Failure::BadInput(e)
+    }
+}
+
+fn classify(e: hinf::Error) -> Failure {
+    use hinf::Error as E;
+    match e {
+        E::Partition { .. } | E::InvalidOption { .. } | E::Weights(_) => {
+            Failure::BadInput(e.into())
+        }
+        _ => Failure::NoSolution(e.into()),
+    }
+}
+
+fn check_positive(name: &str, v: Option<f64>) -> Result<(), Failure> {
+    match v {
+        Some(x) if !(x.is_finite() && x > 0.0) => Err(Failure::BadInput(anyhow::anyhow!(
+            "{name} must be a positive finite number, got {x}"
+        ))),
+        _ => Ok(()),
+    }
+}
+
+fn run(cli: Cli) -> Result<(), Failure> {
+    check_positive("--gamma", cli.gamma)?;
+    check_positive("--gamma-max", cli.gamma_max)?;
+    if let Some(t) = cli.tol {
+        if !(t > 0.0 && t < 1.0) {
+            return Err(Failure::BadInput(anyhow::anyhow!(
+                "--tol must lie in (0, 1), got {t}"
+            )));
+        }
+    }
+    let exogenous = match cli.exogenous {
+        Exo::R => weights::Exogenous::Reference,
+        Exo::Rdn => weights::Exogenous::ReferenceDisturbanceNoise,
+    };
+    let (problem, nmeas, ncon) = design::load(
+        cli.plant.as_ref(),
+        cli.weights.as_ref(),
+        cli.generalized.as_ref(),
+        cli.nmeas,
+        cli.ncon,
+        exogenous,
+    )?;
+    let settings = design::Settings {
+        gamma: cli.gamma,
+        tol: cli.tol,
+        gamma_max: cli.gamma_max,
+    };
+    let json_mode = cli.json;
+    let mut printed_header = false;
+    let mut observer = |t: &hinf::GammaTest| {
+        if !cli.trace {
+            return;
+        }
+        let mut line = String::new();
+        if !printed_header {
+            line.push_str(design::TRACE_HEADER);
+            line.push('\n');
+            printed_header = true;
+        }
+        line.push_str(&design::trace_line(t));
+        if json_mode {
+            eprintln!("{line}");
+        } else {
+            println!("{line}");
+        }
+    };
+    let d = design::synthesise(problem, nmeas, ncon, &settings, &mut observer).map_err(classify)?;
+    let result = design::result_json(&d).map_err(Failure::NoSolution)?;
+    let text = serde_json::to_string_pretty(&result).context("serialising the result")?;
+    let summary = design::summary(&d).map_err(Failure::NoSolution)?;
+    if let Some(path) = &cli.out {
+        std::fs::write(path, format!("{text}\n"))
+            .with_context(|| format!("cannot write {}", path.display()))?;
+    }
+    if let Some(dir) = &cli.report {
+        report::write(dir, &d, &summary).map_err(Failure::BadInput)?;
+    }
+    let mut stdout = std::io::stdout().lock();
+    let out = if cli.json {
+        format!("{text}\n")
+    } else {
+        summary
+    };
+    // A closed pipe (e.g. `| head`) is not an error worth a panic.
+    let _ = stdout.write_all(out.as_bytes());
+    if !cli.json {
+        if let Some(p) = &cli.out {
+            let _ = writeln!(stdout, "wrote {}", p.display());
+        }
+        if let Some(dir) = &cli.report {
+            let _ = writeln!(stdout, "report: {}", dir.join("index.html").display());
+        }
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure::NoSolution(e)) => {
+            eprintln!("hinf-design: no solution: {e:#}");
+            ExitCode::from(1)
+        }
+        Err(Failure::BadInput(e)) => {
+            eprintln!("hinf-design: bad input: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}

@@ -1,0 +1,437 @@
+//! The design report: `sigma.svg` (the paper's Figure 6: σ(S), σ(KS), σ(T) under 1/|W1|,
+//! 1/|W2|, 1/|W3|), `bode.svg` (L = G·K with its margins), `step.svg` (closed-loop step of
+//! y and u) and `index.html` with the summary. SVG by plotters; no network needed to view.
+
+use crate::design::{loop_info, Design, Problem};
+use anyhow::{anyhow, Context, Result};
+use faer::Mat;
+use lti::StateSpace;
+use plotters::prelude::*;
+use std::path::Path;
+
+/// One curve of a plot.
+struct Curve {
+    label: String,
+    pts: Vec<(f64, f64)>,
+    color: RGBColor,
+    dashed: bool,
+}
+
+const BLUE_: RGBColor = RGBColor(31, 119, 180);
+const ORANGE_: RGBColor = RGBColor(255, 127, 14);
+const GREEN_: RGBColor = RGBColor(44, 160, 44);
+const GREY_: RGBColor = RGBColor(90, 90, 90);
+
+fn perr<E: std::fmt::Debug>(e: E) -> anyhow::Error {
+    anyhow!("drawing the report: {e:?}")
+}
+
+/// Draws curves on one panel; `log_x` plots x on a log10 axis (labels in rad/s).
+#[allow(clippy::too_many_arguments)]
+fn panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    title: &str,
+    xdesc: &str,
+    ydesc: &str,
+    log_x: bool,
+    curves: &[Curve],
+    vlines: &[(f64, String)],
+    yclamp: (f64, f64),
+) -> Result<()> {
+    let tx = |x: f64| if log_x { x.log10() } else { x };
+    let all: Vec<(f64, f64)> = curves
+        .iter()
+        .flat_map(|c| c.pts.iter().copied())
+        .filter(|(x, y)| x.is_finite() && y.is_finite() && (!log_x || *x > 0.0))
+        .collect();
+    if all.is_empty() {
+        return Err(anyhow!("{title}: nothing to plot"));
+    }
+    let (mut x0, mut x1) = all.iter().fold((f64::MAX, f64::MIN), |a, p| {
+        (a.0.min(tx(p.0)), a.1.max(tx(p.0)))
+    });
+    let (mut y0, mut y1) = all
+        .iter()
+        .fold((f64::MAX, f64::MIN), |a, p| (a.0.min(p.1), a.1.max(p.1)));
+    y0 = y0.max(yclamp.0);
+    y1 = y1.min(yclamp.1);
+    if y1 - y0 < 1e-9 {
+        y0 -= 1.0;
+        y1 += 1.0;
+    }
+    if x1 - x0 < 1e-12 {
+        x0 -= 1.0;
+        x1 += 1.0;
+    }
+    let pad = 0.05 * (y1 - y0);
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, ("sans-serif", 20))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(x0..x1, (y0 - pad)..(y1 + pad))
+        .map_err(perr)?;
+    let fmt_x = |v: &f64| {
+        if log_x {
+            let w = 10f64.powf(*v);
+            if (0.01..1000.0).contains(&w) {
+                format!("{w}")
+            } else {
+                format!("{w:.0e}")
+            }
+        } else {
+            format!("{v}")
+        }
+    };
+    chart
+        .configure_mesh()
+        .x_desc(xdesc)
+        .y_desc(ydesc)
+        .x_label_formatter(&fmt_x)
+        .draw()
+        .map_err(perr)?;
+    for c in curves {
+        let pts: Vec<(f64, f64)> = c
+            .pts
+            .iter()
+            .filter(|(x, y)| x.is_finite() && y.is_finite() && (!log_x || *x > 0.0))
+            .map(|&(x, y)| (tx(x), y.clamp(y0 - pad, y1 + pad)))
+            .collect();
+        let style = ShapeStyle::from(&c.color).stroke_width(2);
+        let color = c.color;
+        if c.dashed {
+            chart
+                .draw_series(DashedLineSeries::new(pts, 8, 5, style))
+                .map_err(perr)?
+                .label(c.label.clone())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
+        } else {
+            chart
+                .draw_series(LineSeries::new(pts, style))
+                .map_err(perr)?
+                .label(c.label.clone())
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                });
+        }
+    }
+    for (x, label) in vlines {
+        let x = tx(*x);
+        chart
+            .draw_series(DashedLineSeries::new(
+                vec![(x, y0 - pad), (x, y1 + pad)],
+                4,
+                4,
+                ShapeStyle::from(&GREY_),
+            ))
+            .map_err(perr)?;
+        chart
+            .draw_series(std::iter::once(Text::new(
+                label.clone(),
+                (x, y1),
+                ("sans-serif", 14).into_font(),
+            )))
+            .map_err(perr)?;
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::LowerLeft)
+        .draw()
+        .map_err(perr)?;
+    Ok(())
+}
+
+fn db(x: f64) -> f64 {
+    20.0 * x.log10()
+}
+
+/// σ_max over the grid, in dB.
+fn sigma_db(sys: &StateSpace, w: &[f64]) -> Result<Vec<(f64, f64)>> {
+    let sv = lti::sigma(sys, w)?;
+    Ok(w.iter()
+        .zip(sv)
+        .map(|(&w, s)| (w, db(s.first().copied().unwrap_or(0.0))))
+        .collect())
+}
+
+/// 1/σ_max(W) over the grid, in dB.
+fn inv_db(sys: &StateSpace, w: &[f64]) -> Result<Vec<(f64, f64)>> {
+    Ok(sigma_db(sys, w)?
+        .into_iter()
+        .map(|(w, v)| (w, -v))
+        .collect())
+}
+
+fn grid(sys: &StateSpace) -> Result<Vec<f64>> {
+    let g = lti::freq_grid(sys, 10)?;
+    let (lo, hi) = (g[0].log10(), g[g.len() - 1].log10());
+    Ok(lti::logspace(lo, hi, 600))
+}
+
+fn svg(
+    path: &Path,
+    size: (u32, u32),
+    draw: impl FnOnce(&DrawingArea<SVGBackend, plotters::coord::Shift>) -> Result<()>,
+) -> Result<()> {
+    let root = SVGBackend::new(path, size).into_drawing_area();
+    root.fill(&WHITE).map_err(perr)?;
+    draw(&root)?;
+    root.present().map_err(perr)?;
+    Ok(())
+}
+
+/// Writes the report into `dir` (created if needed); returns the files written.
+pub fn write(dir: &Path, d: &Design, summary: &str) -> Result<Vec<String>> {
+    std::fs::create_dir_all(dir)
+        .with_context(|| format!("cannot create the report directory {}", dir.display()))?;
+    let mut files = Vec::new();
+    let mut figures = Vec::new();
+    match &d.problem {
+        Problem::Mixed { g, w, .. } => {
+            let k = &d.syn.k;
+            let ny = g.noutputs();
+            let eye = StateSpace::gain(Mat::identity(ny, ny))?;
+            let l = lti::series(k, g)?;
+            let s = lti::feedback(&eye, &l, -1.0)?;
+            let ks = lti::feedback(k, g, -1.0)?;
+            let t = lti::feedback(&l, &eye, -1.0)?;
+            let wgrid = grid(&d.syn.closed_loop)?;
+            let mut curves = vec![
+                Curve {
+                    label: "σ(S)".into(),
+                    pts: sigma_db(&s, &wgrid)?,
+                    color: BLUE_,
+                    dashed: false,
+                },
+                Curve {
+                    label: "σ(KS)".into(),
+                    pts: sigma_db(&ks, &wgrid)?,
+                    color: ORANGE_,
+                    dashed: false,
+                },
+                Curve {
+                    label: "σ(T)".into(),
+                    pts: sigma_db(&t, &wgrid)?,
+                    color: GREEN_,
+                    dashed: false,
+                },
+            ];
+            for (i, (wi, color)) in w.iter().zip([BLUE_, ORANGE_, GREEN_]).enumerate() {
+                if let Some(wi) = wi {
+                    curves.push(Curve {
+                        label: format!("1/|W{}|", i + 1),
+                        pts: inv_db(wi, &wgrid)?,
+                        color,
+                        dashed: true,
+                    });
+                }
+            }
+            let p = dir.join("sigma.svg");
+            svg(&p, (900, 600), |a| {
+                panel(
+                    a,
+                    "Singular values and inverse weights (cf. the paper's Figure 6)",
+                    "ω (rad/s)",
+                    "dB",
+                    true,
+                    &curves,
+                    &[],
+                    (-250.0, 150.0),
+                )
+            })?;
+            files.push("sigma.svg".to_string());
+            figures.push((
+                "sigma.svg",
+                "σ(S), σ(KS), σ(T) under the inverse weights 1/|W1|, 1/|W2|, 1/|W3|.",
+            ));
+            if let Some(li) = loop_info(d)? {
+                let bode = lti::bode(&li.l, 0, 0, &wgrid)?;
+                let mag: Vec<(f64, f64)> = bode
+                    .omega
+                    .iter()
+                    .copied()
+                    .zip(bode.mag_db.iter().copied())
+                    .collect();
+                let ph: Vec<(f64, f64)> = bode
+                    .omega
+                    .iter()
+                    .copied()
+                    .zip(bode.phase_deg.iter().copied())
+                    .collect();
+                let m = &li.margins;
+                let mut vl = Vec::new();
+                if let (Some(w), Some(pm)) = (m.gain_crossover, m.phase_margin_deg) {
+                    vl.push((w, format!(" PM {pm:.1}° @ {w:.3}")));
+                }
+                if let (Some(w), Some(gm)) = (m.phase_crossover, m.gain_margin_db()) {
+                    vl.push((w, format!(" GM {gm:.1} dB @ {w:.3}")));
+                }
+                let p = dir.join("bode.svg");
+                svg(&p, (900, 800), |a| {
+                    let (top, bottom) = a.split_vertically(400);
+                    panel(
+                        &top,
+                        "Loop L = G·K: magnitude",
+                        "ω (rad/s)",
+                        "dB",
+                        true,
+                        &[Curve {
+                            label: "|L|".into(),
+                            pts: mag,
+                            color: BLUE_,
+                            dashed: false,
+                        }],
+                        &vl,
+                        (-250.0, 250.0),
+                    )?;
+                    panel(
+                        &bottom,
+                        "Loop L = G·K: phase",
+                        "ω (rad/s)",
+                        "degrees",
+                        true,
+                        &[Curve {
+                            label: "∠L".into(),
+                            pts: ph,
+                            color: ORANGE_,
+                            dashed: false,
+                        }],
+                        &vl,
+                        (-1e4, 1e4),
+                    )
+                })?;
+                files.push("bode.svg".to_string());
+                figures.push((
+                    "bode.svg",
+                    "Bode diagram of the loop with its gain and phase margins.",
+                ));
+                // Step: horizon from the gain crossover (20/ω_gc), else the slowest pole.
+                let horizon = m
+                    .gain_crossover
+                    .map(|w| 20.0 / w)
+                    .unwrap_or_else(|| {
+                        let slow = lti::poles(&t).ok().and_then(|p| {
+                            p.iter()
+                                .map(|p| -p.re)
+                                .filter(|r| *r > 0.0)
+                                .reduce(f64::min)
+                        });
+                        slow.map_or(10.0, |r| 8.0 / r)
+                    })
+                    .clamp(1e-3, 1e4);
+                let times: Vec<f64> = (0..=600).map(|i| horizon * i as f64 / 600.0).collect();
+                let ry = lti::step(&t, &times)?;
+                let ru = lti::step(&ks, &times)?;
+                let y: Vec<(f64, f64)> = times
+                    .iter()
+                    .enumerate()
+                    .map(|(i, &tt)| (tt, ry[0].y[(0, i)]))
+                    .collect();
+                let u: Vec<(f64, f64)> = times
+                    .iter()
+                    .enumerate()
+                    .map(|(i, &tt)| (tt, ru[0].y[(0, i)]))
+                    .collect();
+                let p = dir.join("step.svg");
+                svg(&p, (900, 800), |a| {
+                    let (top, bottom) = a.split_vertically(400);
+                    panel(
+                        &top,
+                        "Closed-loop step: output y (T)",
+                        "t (s)",
+                        "y",
+                        false,
+                        &[Curve {
+                            label: "y".into(),
+                            pts: y,
+                            color: BLUE_,
+                            dashed: false,
+                        }],
+                        &[],
+                        (-1e12, 1e12),
+                    )?;
+                    panel(
+                        &bottom,
+                        "Closed-loop step: control u (KS)",
+                        "t (s)",
+                        "u",
+                        false,
+                        &[Curve {
+                            label: "u".into(),
+                            pts: u,
+                            color: ORANGE_,
+                            dashed: false,
+                        }],
+                        &[],
+                        (-1e12, 1e12),
+                    )
+                })?;
+                files.push("step.svg".to_string());
+                figures.push((
+                    "step.svg",
+                    "Unit step of the reference: plant output y and control u.",
+                ));
+            }
+        }
+        Problem::Generalized { .. } => {
+            let wgrid = grid(&d.syn.closed_loop)?;
+            let cl = sigma_db(&d.syn.closed_loop, &wgrid)?;
+            let gline: Vec<(f64, f64)> = wgrid.iter().map(|&w| (w, db(d.syn.gamma))).collect();
+            let p = dir.join("sigma.svg");
+            let curves = [
+                Curve {
+                    label: "σ_max(lft(P, K))".into(),
+                    pts: cl,
+                    color: BLUE_,
+                    dashed: false,
+                },
+                Curve {
+                    label: "γ".into(),
+                    pts: gline,
+                    color: GREY_,
+                    dashed: true,
+                },
+            ];
+            svg(&p, (900, 600), |a| {
+                panel(
+                    a,
+                    "Closed loop lft(P, K): largest singular value",
+                    "ω (rad/s)",
+                    "dB",
+                    true,
+                    &curves,
+                    &[],
+                    (-250.0, 150.0),
+                )
+            })?;
+            files.push("sigma.svg".to_string());
+            figures.push(("sigma.svg", "σ_max of the closed loop against γ (a generalized plant has no loop to draw a Bode diagram or step of)."));
+        }
+    }
+    let mut html = String::from(
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>hinf-design report</title>\n\
+         <style>body{font-family:sans-serif;max-width:980px;margin:2em auto;color:#222}pre{background:#f4f4f4;padding:1em;overflow-x:auto}figure{margin:1.5em 0}img{max-width:100%;border:1px solid #ddd}</style>\n\
+         </head><body>\n<h1>hinf-design report</h1>\n<h2>Summary</h2>\n<pre>",
+    );
+    html.push_str(&escape(summary));
+    html.push_str("</pre>\n");
+    for (file, caption) in &figures {
+        html.push_str(&format!(
+            "<figure><img src=\"{file}\" alt=\"{file}\"><figcaption>{}</figcaption></figure>\n",
+            escape(caption)
+        ));
+    }
+    html.push_str("</body></html>\n");
+    std::fs::write(dir.join("index.html"), html)
+        .with_context(|| format!("cannot write {}", dir.join("index.html").display()))?;
+    files.push("index.html".to_string());
+    Ok(files)
+}
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}
