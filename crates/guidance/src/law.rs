@@ -1,0 +1,214 @@
+//! The guidance law: altitude estimate (the paper's LH only, or with look-ahead), the
+//! potential-field force, and the reference it moves.
+//!
+//! The paper's eqs. (11) and (17), `z_com = k·F`, are read as a rate: the reference moves
+//! along the force, `dz_ref/dt = k·F`, with F sampled every guidance period (an absolute
+//! `z_com = k·F` would park the vehicle where F = 0 only if k·F happened to be a depth).
+//! Guards a user expects of the literal method: the repulsion is finite as ρ → 0, the
+//! command rate is bounded, the reference stays within `lead` of the vehicle, below the
+//! surface, and (with look-ahead) above the seabed seen ahead.
+
+use crate::fields::Mode;
+use crate::sensors::Readings;
+
+/// Guards and look-ahead settings.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Guards {
+    /// Repulsion is held at its value at this distance (m) below it.
+    pub rho_min: f64,
+    /// Bound on |dz_ref/dt| (m/s).
+    pub rate_limit: f64,
+    /// Bound on |z_ref − z| (m).
+    pub lead: f64,
+    /// The reference stays at least this far below the surface (m).
+    pub surface_margin: f64,
+    /// Range of a repulsive field of the surface (m), gain `surface_gain`: near the surface
+    /// the vehicle is pushed down as it is pushed up near the seabed.
+    pub surface_range: f64,
+    /// Gain of the surface's repulsive field.
+    pub surface_gain: f64,
+    /// With look-ahead, the reference stays at least this far above the seabed seen (m).
+    pub seabed_margin: f64,
+    /// Look-ahead horizon (s of travel): seabed seen within `speed·horizon` ahead counts.
+    pub lookahead_time: f64,
+    /// Climb rate (m/s) the look-ahead plans with: a seabed point at distance d ahead
+    /// counts as `d/speed·climb_rate` lower, so walls become ramps the vehicle can climb.
+    pub climb_rate: f64,
+    /// A forward (LF) echo at distance d means the seabed at x + d reaches at least the
+    /// vehicle's depth, its top unknown: it counts as this much higher (m), so the vehicle
+    /// climbs a wall until the echo stops, and crosses its crest with this clearance.
+    pub wall_allowance: f64,
+}
+
+impl Default for Guards {
+    fn default() -> Self {
+        Self {
+            rho_min: 0.2,
+            rate_limit: 1.5,
+            lead: 1.0,
+            surface_margin: 0.3,
+            surface_range: 1.5,
+            surface_gain: 0.5,
+            seabed_margin: 0.5,
+            lookahead_time: 20.0,
+            climb_rate: 0.3,
+            wall_allowance: 2.0,
+        }
+    }
+}
+
+/// Median of the last three samples of one sensor (rejects isolated outliers).
+#[derive(Clone, Debug, Default)]
+struct Median3 {
+    buf: Vec<Option<f64>>,
+}
+
+impl Median3 {
+    fn push(&mut self, v: Option<f64>) -> Option<f64> {
+        self.buf.push(v);
+        if self.buf.len() > 3 {
+            self.buf.remove(0);
+        }
+        let mut vals: Vec<f64> = self.buf.iter().flatten().copied().collect();
+        // A dropout counts as "far": sort None last by treating it as +∞.
+        let missing = self.buf.len() - vals.len();
+        vals.extend(std::iter::repeat_n(f64::INFINITY, missing));
+        vals.sort_by(f64::total_cmp);
+        let m = vals[vals.len() / 2];
+        m.is_finite().then_some(m)
+    }
+}
+
+/// The guidance state.
+#[derive(Clone, Debug)]
+pub struct Law {
+    mode: Mode,
+    guards: Guards,
+    lookahead: bool,
+    /// The depth reference z_ref.
+    pub z_ref: f64,
+    rate: f64,
+    /// Seabed points seen ahead: (x, z, from the forward altimeter).
+    seabed_seen: Vec<(f64, f64, bool)>,
+    lh: Median3,
+    ls: Median3,
+    lf: Median3,
+    last_h: Option<f64>,
+    /// The last effective altitude used (m), for the record.
+    pub h_used: f64,
+    /// The last total force.
+    pub force: f64,
+    floor: f64,
+    floor_echo: f64,
+}
+
+impl Law {
+    /// A law starting with the reference at the vehicle's depth.
+    pub fn new(mode: Mode, guards: Guards, lookahead: bool, z0: f64) -> Self {
+        Self {
+            mode,
+            guards,
+            lookahead,
+            z_ref: z0,
+            rate: 0.0,
+            seabed_seen: Vec::new(),
+            lh: Median3::default(),
+            ls: Median3::default(),
+            lf: Median3::default(),
+            last_h: None,
+            h_used: f64::INFINITY,
+            force: 0.0,
+            floor: f64::NEG_INFINITY,
+            floor_echo: f64::NEG_INFINITY,
+        }
+    }
+
+    /// One guidance update at horizontal position x and speed u: new force and rate.
+    pub fn update(&mut self, x: f64, speed: f64, r: &Readings) {
+        let z = r.depth;
+        let h = if self.lookahead {
+            let s = std::f64::consts::FRAC_1_SQRT_2;
+            let lh = self.lh.push(r.lh);
+            let ls = self.ls.push(r.ls);
+            let lf = self.lf.push(r.lf);
+            if let Some(d) = lh {
+                self.seabed_seen.push((x, z - d, false));
+            }
+            if let Some(d) = ls {
+                self.seabed_seen.push((x + s * d, z - s * d, false));
+            }
+            if let Some(d) = lf {
+                self.seabed_seen
+                    .push((x + d, z + self.guards.wall_allowance, true));
+            }
+            let horizon = speed.abs() * self.guards.lookahead_time;
+            self.seabed_seen.retain(|p| p.0 >= x - 1.0);
+            let grad = if speed.abs() > 1e-9 {
+                self.guards.climb_rate / speed.abs()
+            } else {
+                0.0
+            };
+            let here = lh.map(|d| z - d).unwrap_or(f64::NEG_INFINITY);
+            let floor = |with_lf: bool| {
+                self.seabed_seen
+                    .iter()
+                    .filter(|p| p.0 <= x + horizon && (with_lf || !p.2))
+                    .map(|p| p.1 - grad * (p.0 - x).max(0.0))
+                    .fold(here, f64::max)
+            };
+            let zb = floor(true);
+            self.floor_echo = floor(false);
+            self.floor = zb;
+            if zb.is_finite() {
+                z - zb
+            } else {
+                f64::INFINITY
+            }
+        } else {
+            // The paper's method: the LH altimeter alone; without an echo, the last value.
+            match r.lh {
+                Some(d) => {
+                    self.last_h = Some(d);
+                    d
+                }
+                None => self.last_h.unwrap_or(f64::INFINITY),
+            }
+        };
+        let g = &self.guards;
+        // In altitude mode without any altitude, attraction has nothing to act on.
+        let h_for_force = if h.is_finite() { h } else { 1e6 };
+        let mut f = match &self.mode {
+            Mode::Altitude(_) if !h.is_finite() => 0.0,
+            m => m.force(z, h_for_force, g.rho_min),
+        };
+        f -= crate::fields::repulsive(-z, g.surface_gain, g.surface_range, g.rho_min);
+        self.force = f;
+        self.h_used = h;
+        self.rate = (self.mode.command_gain() * f).clamp(-g.rate_limit, g.rate_limit);
+    }
+
+    /// Advances the reference by dt with the held rate and applies the guards; `z` is the
+    /// measured depth.
+    pub fn advance(&mut self, dt: f64, z: f64) {
+        let g = &self.guards;
+        let mut r = self.z_ref + self.rate * dt;
+        r = r.clamp(z - g.lead, z + g.lead);
+        let top = -g.surface_margin;
+        if self.lookahead {
+            let hard = self.floor_echo + g.seabed_margin;
+            let soft = self.floor + g.seabed_margin;
+            if hard > top {
+                // A shoal closer to the surface than both margins: the middle of the gap.
+                r = 0.5 * (top + self.floor_echo);
+            } else {
+                // A wall guess (LF) that reaches the surface yields to it: the middle
+                // between the surface margin and the seabed actually seen.
+                let bottom = if soft > top { 0.5 * (top + hard) } else { soft };
+                r = r.clamp(bottom, top);
+            }
+        } else {
+            r = r.min(top);
+        }
+        self.z_ref = r;
+    }
+}

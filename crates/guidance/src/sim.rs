@@ -1,0 +1,387 @@
+//! Closed-loop simulation: heave model + controller states integrated by fixed-step RK4,
+//! the guidance law sampled every guidance period, x = x₀ + u·t.
+
+use crate::fields::Mode;
+use crate::law::{Guards, Law};
+use crate::sensors::{self, Altimeters, Noise, Rng};
+use crate::{Error, HeaveModel, Result, Seabed};
+use lti::StateSpace;
+
+/// Disturbances: a force at the plant input and a signal added to the measured depth, each
+/// a sinusoid `a·sin(ω t)` and/or seeded Gaussian noise held for `hold` seconds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Disturbance {
+    /// Input force sinusoid (amplitude N, ω rad/s); the paper's Figure 7 uses (2, 1).
+    pub input_sine: Option<(f64, f64)>,
+    /// Standard deviation of the random input force (N).
+    pub input_random_std: f64,
+    /// Sensor sinusoid (amplitude m, ω rad/s).
+    pub sensor_sine: Option<(f64, f64)>,
+    /// Standard deviation of the random sensor signal (m).
+    pub sensor_random_std: f64,
+    /// Hold time of the random samples (s).
+    pub hold: f64,
+    /// Seed.
+    pub seed: u64,
+}
+
+impl Default for Disturbance {
+    fn default() -> Self {
+        Self {
+            input_sine: None,
+            input_random_std: 0.0,
+            sensor_sine: None,
+            sensor_random_std: 0.0,
+            hold: 0.1,
+            seed: 1,
+        }
+    }
+}
+
+/// A simulation scenario.
+#[derive(Clone, Debug)]
+pub struct Scenario {
+    /// Depth or altitude mode with its parameters.
+    pub mode: Mode,
+    /// Horizontal speed u (m/s).
+    pub speed: f64,
+    /// Duration (s).
+    pub duration: f64,
+    /// Integration step (s).
+    pub dt: f64,
+    /// Guidance period (s): sensors and force sampled, rate held in between.
+    pub guidance_period: f64,
+    /// The seabed.
+    pub seabed: Seabed,
+    /// Start (x, z).
+    pub start: (f64, f64),
+    /// The controller, from e = z_ref − z_measured to F_z (1 input, 1 output).
+    pub controller: StateSpace,
+    /// Disturbances.
+    pub disturbance: Disturbance,
+    /// Sensor noise.
+    pub noise: Noise,
+    /// Thrust limit |F_z| ≤ F_max (N).
+    pub thrust_limit: Option<f64>,
+    /// Use LS and LF to climb before obstacles reach the point below the vehicle (true), or
+    /// fly the paper's method literally with LH alone (false).
+    pub lookahead: bool,
+    /// The vehicle.
+    pub model: HeaveModel,
+    /// Altimeter ranges.
+    pub altimeters: Altimeters,
+    /// Guards and look-ahead settings.
+    pub guards: Guards,
+}
+
+/// One recorded sample (every guidance period).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sample {
+    /// Time (s).
+    pub t: f64,
+    /// Horizontal position (m).
+    pub x: f64,
+    /// Depth (m, z up).
+    pub z: f64,
+    /// Reference depth (m).
+    pub z_ref: f64,
+    /// True altitude z − z_b(x) (m).
+    pub h: f64,
+    /// Seabed height z_b(x) (m).
+    pub seabed: f64,
+    /// Thrust F_z (N), after the limit.
+    pub thrust: f64,
+}
+
+/// What a run achieved.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Metrics {
+    /// Smallest true altitude over the run (m).
+    pub min_altitude: f64,
+    /// Where it occurred (x, m).
+    pub min_altitude_x: f64,
+    /// Deepest depth (most negative z).
+    pub deepest_z: f64,
+    /// Shallowest depth (largest z).
+    pub shallowest_z: f64,
+    /// Whether the vehicle touched or passed the seabed (h ≤ 0 anywhere).
+    pub collided: bool,
+    /// Whether it broke the surface (z > 0 anywhere).
+    pub surfaced: bool,
+    /// Altitude mode: whether it went below z_max. Depth mode: false.
+    pub z_max_violated: bool,
+    /// Final error: z − z_d (depth mode) or h − h_d (altitude mode), at the end.
+    pub final_error: f64,
+    /// RMS of the tracking error z_ref − z (m).
+    pub rms_error: f64,
+    /// RMS of the target error z − z_d or h − h_d (m) over the run.
+    pub rms_target_error: f64,
+    /// Largest |F_z| (N).
+    pub peak_thrust: f64,
+}
+
+/// The result of a run.
+#[derive(Clone, Debug)]
+pub struct SimResult {
+    /// Samples at every guidance period.
+    pub samples: Vec<Sample>,
+    /// Metrics over every integration step.
+    pub metrics: Metrics,
+}
+
+fn check(s: &Scenario) -> Result<()> {
+    let bad = |field: &'static str, reason: String| Err(Error::Scenario { field, reason });
+    let pos = |v: f64| v.is_finite() && v > 0.0;
+    if !(s.speed.is_finite() && s.speed.abs() <= 10.0) {
+        return bad(
+            "speed",
+            format!("must be finite and at most 10 m/s, got {}", s.speed),
+        );
+    }
+    if !pos(s.duration) || s.duration > 1e5 {
+        return bad(
+            "duration",
+            format!("must be positive and at most 1e5 s, got {}", s.duration),
+        );
+    }
+    if !pos(s.dt) || s.dt > 0.1 {
+        return bad(
+            "dt",
+            format!("must be positive and at most 0.1 s, got {}", s.dt),
+        );
+    }
+    if s.duration / s.dt > 2e7 {
+        return bad(
+            "dt",
+            format!(
+                "duration/dt = {:.3e} steps is more than 2e7",
+                s.duration / s.dt
+            ),
+        );
+    }
+    if !pos(s.guidance_period) || s.guidance_period < s.dt {
+        return bad(
+            "guidance_period",
+            format!("must be at least dt = {}, got {}", s.dt, s.guidance_period),
+        );
+    }
+    if !(s.start.0.is_finite() && s.start.1.is_finite()) {
+        return bad("start", "must be finite".into());
+    }
+    if s.controller.ninputs() != 1 || s.controller.noutputs() != 1 {
+        return bad(
+            "controller",
+            format!(
+                "must map the depth error to the thrust (1×1), is {}×{}",
+                s.controller.noutputs(),
+                s.controller.ninputs()
+            ),
+        );
+    }
+    if let Some(f) = s.thrust_limit {
+        if !pos(f) {
+            return bad("thrust_limit", format!("must be positive, got {f}"));
+        }
+    }
+    let d = &s.disturbance;
+    for (field, v) in [
+        ("disturbance", d.input_random_std),
+        ("disturbance", d.sensor_random_std),
+        ("noise", s.noise.depth_std),
+        ("noise", s.noise.altimeter_std),
+    ] {
+        if !(v.is_finite() && v >= 0.0) {
+            return bad(
+                field,
+                format!("standard deviations must be finite and non-negative, got {v}"),
+            );
+        }
+    }
+    if !pos(d.hold) {
+        return bad(
+            "disturbance",
+            format!("hold must be positive, got {}", d.hold),
+        );
+    }
+    if !(0.0..=1.0).contains(&s.noise.outlier_rate) {
+        return bad(
+            "noise",
+            format!(
+                "outlier_rate must lie in [0, 1], got {}",
+                s.noise.outlier_rate
+            ),
+        );
+    }
+    for (a, w) in [d.input_sine, d.sensor_sine].into_iter().flatten() {
+        if !(a.is_finite() && w.is_finite()) {
+            return bad(
+                "disturbance",
+                "sinusoid amplitude and frequency must be finite".into(),
+            );
+        }
+    }
+    Ok(())
+}
+
+/// Runs a scenario.
+///
+/// # Errors
+/// [`Error::Scenario`] naming a field out of its domain; [`Error::Diverged`] if the state
+/// stops being finite (an unstable controller).
+pub fn simulate(s: &Scenario) -> Result<SimResult> {
+    check(s)?;
+    let k = &s.controller;
+    let nk = k.nstates();
+    let (ak, bk, ck, dk) = (k.a(), k.b(), k.c(), k.d()[(0, 0)]);
+    let steps = (s.duration / s.dt).round() as usize;
+    let per = ((s.guidance_period / s.dt).round() as usize).max(1);
+    let hold = ((s.disturbance.hold / s.dt).round() as usize).max(1);
+    let mut rng_sensors = Rng::new(s.noise.seed);
+    let mut rng_dist = Rng::new(s.disturbance.seed);
+    let (x0, z0) = s.start;
+    let mut law = Law::new(s.mode.clone(), s.guards.clone(), s.lookahead, z0);
+    // State: [w, z, x_K].
+    let mut st = vec![0.0; 2 + nk];
+    st[1] = z0;
+    let limit = s.thrust_limit.unwrap_or(f64::INFINITY);
+    let thrust_of = |st: &[f64], e: f64| -> f64 {
+        let mut f = dk * e;
+        for j in 0..nk {
+            f += ck[(0, j)] * st[2 + j];
+        }
+        f.clamp(-limit, limit)
+    };
+    let deriv = |st: &[f64], z_ref: f64, n_z: f64, d_f: f64, out: &mut [f64]| {
+        let e = z_ref - (st[1] + n_z);
+        let f = thrust_of(st, e);
+        out[0] = s.model.acceleration(st[0], f + d_f);
+        out[1] = st[0];
+        for i in 0..nk {
+            let mut v = bk[(i, 0)] * e;
+            for j in 0..nk {
+                v += ak[(i, j)] * st[2 + j];
+            }
+            out[2 + i] = v;
+        }
+    };
+    let (mut rand_f, mut rand_n) = (0.0, 0.0);
+    let mut meas_noise = 0.0;
+    let mut samples = Vec::with_capacity(steps / per + 2);
+    let mut m = Metrics {
+        min_altitude: f64::INFINITY,
+        min_altitude_x: x0,
+        deepest_z: z0,
+        shallowest_z: z0,
+        collided: false,
+        surfaced: false,
+        z_max_violated: false,
+        final_error: 0.0,
+        rms_error: 0.0,
+        rms_target_error: 0.0,
+        peak_thrust: 0.0,
+    };
+    let (mut sum_e2, mut sum_t2) = (0.0, 0.0);
+    let target_error = |z: f64, h: f64| match &s.mode {
+        Mode::Depth(p) => z - p.z_d,
+        Mode::Altitude(p) => h - p.h_d,
+    };
+    let n = st.len();
+    let (mut k1, mut k2, mut k3, mut k4, mut tmp) = (
+        vec![0.0; n],
+        vec![0.0; n],
+        vec![0.0; n],
+        vec![0.0; n],
+        vec![0.0; n],
+    );
+    for step in 0..=steps {
+        let t = step as f64 * s.dt;
+        let x = x0 + s.speed * t;
+        let d = &s.disturbance;
+        if step % hold == 0 {
+            rand_f = d.input_random_std * rng_dist.normal();
+            rand_n = d.sensor_random_std * rng_dist.normal();
+        }
+        let d_f = rand_f + d.input_sine.map_or(0.0, |(a, w)| a * (w * t).sin());
+        let n_sensor = rand_n + d.sensor_sine.map_or(0.0, |(a, w)| a * (w * t).sin());
+        if step % per == 0 {
+            let r = sensors::read(
+                &s.seabed,
+                x,
+                st[1],
+                &s.altimeters,
+                &s.noise,
+                &mut rng_sensors,
+            );
+            meas_noise = r.depth - st[1];
+            let r = sensors::Readings {
+                depth: r.depth + n_sensor,
+                ..r
+            };
+            law.update(x, s.speed, &r);
+        }
+        let n_z = meas_noise + n_sensor;
+        // Record and measure at this instant.
+        let zb = s.seabed.height(x);
+        let (z, h) = (st[1], st[1] - zb);
+        if !(z.is_finite() && st.iter().all(|v| v.is_finite())) {
+            return Err(Error::Diverged { t });
+        }
+        let e = law.z_ref - (z + n_z);
+        let f = thrust_of(&st, e);
+        if h < m.min_altitude {
+            m.min_altitude = h;
+            m.min_altitude_x = x;
+        }
+        m.deepest_z = m.deepest_z.min(z);
+        m.shallowest_z = m.shallowest_z.max(z);
+        m.peak_thrust = m.peak_thrust.max(f.abs());
+        sum_e2 += (law.z_ref - z).powi(2);
+        sum_t2 += target_error(z, h).powi(2);
+        if step % per == 0 || step == steps {
+            samples.push(Sample {
+                t,
+                x,
+                z,
+                z_ref: law.z_ref,
+                h,
+                seabed: zb,
+                thrust: f,
+            });
+        }
+        if step == steps {
+            m.final_error = target_error(z, h);
+            break;
+        }
+        // RK4 with the reference and disturbances held over the step.
+        let zr = law.z_ref;
+        deriv(&st, zr, n_z, d_f, &mut k1);
+        for i in 0..n {
+            tmp[i] = st[i] + 0.5 * s.dt * k1[i];
+        }
+        deriv(&tmp, zr, n_z, d_f, &mut k2);
+        for i in 0..n {
+            tmp[i] = st[i] + 0.5 * s.dt * k2[i];
+        }
+        deriv(&tmp, zr, n_z, d_f, &mut k3);
+        for i in 0..n {
+            tmp[i] = st[i] + s.dt * k3[i];
+        }
+        deriv(&tmp, zr, n_z, d_f, &mut k4);
+        for i in 0..n {
+            st[i] += s.dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+        law.advance(s.dt, st[1] + n_z);
+    }
+    let count = (steps + 1) as f64;
+    m.rms_error = (sum_e2 / count).sqrt();
+    m.rms_target_error = (sum_t2 / count).sqrt();
+    m.collided = m.min_altitude <= 0.0;
+    m.surfaced = m.shallowest_z > 0.0;
+    if let Mode::Altitude(p) = &s.mode {
+        m.z_max_violated = m.deepest_z < p.z_max;
+    }
+    Ok(SimResult {
+        samples,
+        metrics: m,
+    })
+}
