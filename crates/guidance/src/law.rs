@@ -187,6 +187,11 @@ impl Law {
         self.rate = (self.mode.command_gain() * f).clamp(-g.rate_limit, g.rate_limit);
     }
 
+    /// The held reference rate dz_ref/dt (m/s).
+    pub fn rate(&self) -> f64 {
+        self.rate
+    }
+
     /// Advances the reference by dt with the held rate and applies the guards; `z` is the
     /// measured depth.
     pub fn advance(&mut self, dt: f64, z: f64) {

@@ -251,7 +251,12 @@ pub fn simulate(s: &Scenario) -> Result<SimResult> {
         }
         f.clamp(-limit, limit)
     };
-    let deriv = |st: &[f64], z_ref: f64, n_z: f64, d_f: f64, out: &mut [f64]| {
+    // Inside a step the reference moves linearly (the held rate) and the sinusoids are
+    // evaluated at the stage times, so RK4 keeps its fourth order between guidance samples.
+    let d = &s.disturbance;
+    let deriv = |st: &[f64], t: f64, z_ref: f64, n_z: f64, d_f: f64, out: &mut [f64]| {
+        let n_z = n_z + d.sensor_sine.map_or(0.0, |(a, w)| a * (w * t).sin());
+        let d_f = d_f + d.input_sine.map_or(0.0, |(a, w)| a * (w * t).sin());
         let e = z_ref - (st[1] + n_z);
         let f = thrust_of(st, e);
         out[0] = s.model.acceleration(st[0], f + d_f);
@@ -296,13 +301,12 @@ pub fn simulate(s: &Scenario) -> Result<SimResult> {
     for step in 0..=steps {
         let t = step as f64 * s.dt;
         let x = x0 + s.speed * t;
-        let d = &s.disturbance;
         if step % hold == 0 {
             rand_f = d.input_random_std * rng_dist.normal();
             rand_n = d.sensor_random_std * rng_dist.normal();
         }
-        let d_f = rand_f + d.input_sine.map_or(0.0, |(a, w)| a * (w * t).sin());
-        let n_sensor = rand_n + d.sensor_sine.map_or(0.0, |(a, w)| a * (w * t).sin());
+        let sensor_sine = d.sensor_sine.map_or(0.0, |(a, w)| a * (w * t).sin());
+        let n_sensor = rand_n + sensor_sine;
         if step % per == 0 {
             let r = sensors::read(
                 &s.seabed,
@@ -319,7 +323,9 @@ pub fn simulate(s: &Scenario) -> Result<SimResult> {
             };
             law.update(x, s.speed, &r);
         }
-        let n_z = meas_noise + n_sensor;
+        // Held parts of the disturbances over the step (the sinusoids are added per stage).
+        let n_held = meas_noise + rand_n;
+        let n_z = n_held + sensor_sine;
         // Record and measure at this instant.
         let zb = s.seabed.height(x);
         let (z, h) = (st[1], st[1] - zb);
@@ -352,25 +358,25 @@ pub fn simulate(s: &Scenario) -> Result<SimResult> {
             m.final_error = target_error(z, h);
             break;
         }
-        // RK4 with the reference and disturbances held over the step.
-        let zr = law.z_ref;
-        deriv(&st, zr, n_z, d_f, &mut k1);
+        // RK4; the reference moves with its held rate inside the step.
+        let (zr, rate, h2) = (law.z_ref, law.rate(), 0.5 * s.dt);
+        deriv(&st, t, zr, n_held, rand_f, &mut k1);
         for i in 0..n {
-            tmp[i] = st[i] + 0.5 * s.dt * k1[i];
+            tmp[i] = st[i] + h2 * k1[i];
         }
-        deriv(&tmp, zr, n_z, d_f, &mut k2);
+        deriv(&tmp, t + h2, zr + rate * h2, n_held, rand_f, &mut k2);
         for i in 0..n {
-            tmp[i] = st[i] + 0.5 * s.dt * k2[i];
+            tmp[i] = st[i] + h2 * k2[i];
         }
-        deriv(&tmp, zr, n_z, d_f, &mut k3);
+        deriv(&tmp, t + h2, zr + rate * h2, n_held, rand_f, &mut k3);
         for i in 0..n {
             tmp[i] = st[i] + s.dt * k3[i];
         }
-        deriv(&tmp, zr, n_z, d_f, &mut k4);
+        deriv(&tmp, t + s.dt, zr + rate * s.dt, n_held, rand_f, &mut k4);
         for i in 0..n {
             st[i] += s.dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
         }
-        law.advance(s.dt, st[1] + n_z);
+        law.advance(s.dt, st[1] + n_held);
     }
     let count = (steps + 1) as f64;
     m.rms_error = (sum_e2 / count).sqrt();
