@@ -8,9 +8,10 @@
 mod design;
 mod input;
 mod report;
+mod scenario;
 
 use anyhow::Context;
-use clap::{Parser, ValueEnum};
+use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -25,6 +26,10 @@ use std::process::ExitCode;
 ///
 ///   hinf-design --generalized p.json --nmeas 1 --ncon 1
 ///
+/// Fly a guidance scenario with the controller in the loop (see `simulate --help`):
+///
+///   hinf-design simulate --scenario examples/scenarios/depth_case1.json --report run
+///
 /// Models are {"A","B","C","D"}, {"num","den"} (descending powers), {"zeros","poles","gain"}
 /// or {"makeweight": {"dc","crossover","hf"}}. Exit codes: 0 success, 1 no solution
 /// (infeasible, assumption violated), 2 bad input or usage.
@@ -33,9 +38,56 @@ use std::process::ExitCode;
     name = "hinf-design",
     version,
     verbatim_doc_comment,
-    allow_negative_numbers = true
+    allow_negative_numbers = true,
+    args_conflicts_with_subcommands = true
 )]
 struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+    #[command(flatten)]
+    design: DesignArgs,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Fly a depth- or altitude-mode scenario (the paper's §3.5) on the nonlinear heave
+    /// model with a controller in the loop, and report the metrics.
+    ///
+    ///   hinf-design simulate --scenario examples/scenarios/altitude_case2.json --json
+    ///   hinf-design simulate --scenario s.json --controller k.json --out run.csv --report run
+    ///
+    /// The scenario file sets mode ("depth" | "altitude"), speed, duration, dt,
+    /// guidance_period, seabed [[x, z], …], start {x, z}, depth {z_d, k_az, l_z, k_rh, h0,
+    /// k_z} or altitude {h_d, k_ah, l_h, k_rz, r0, z_max, k_h}, controller ("hinf" | "pid" |
+    /// {"pid": {kp, ki, kd, tf}} | a model), disturbance, noise, thrust_limit, lookahead;
+    /// missing fields take the paper's values.
+    #[command(verbatim_doc_comment)]
+    Simulate(SimArgs),
+}
+
+#[derive(Args, Debug)]
+struct SimArgs {
+    /// The scenario JSON file.
+    #[arg(long, value_name = "S.json")]
+    scenario: PathBuf,
+    /// A controller file (a `hinf-design --out` result, or a model) overriding the
+    /// scenario's controller.
+    #[arg(long, value_name = "K.json")]
+    controller: Option<PathBuf>,
+    /// Print the metrics as JSON (min_altitude, min_altitude_x, deepest_z, shallowest_z,
+    /// collided, surfaced, z_max_violated, final_error, rms_error, peak_thrust, …).
+    #[arg(long)]
+    json: bool,
+    /// Write the time series (t, x, z, z_ref, h, seabed, F_z) as CSV.
+    #[arg(long, value_name = "run.csv")]
+    out: Option<PathBuf>,
+    /// Write trajectory.svg, thrust.svg and index.html into this directory.
+    #[arg(long, value_name = "DIR")]
+    report: Option<PathBuf>,
+}
+
+#[derive(Args, Debug)]
+struct DesignArgs {
     /// The plant G as a JSON model (e.g. examples/heave.json).
     #[arg(
         long,
@@ -125,7 +177,39 @@ fn check_positive(name: &str, v: Option<f64>) -> Result<(), Failure> {
     }
 }
 
+fn simulate(a: SimArgs) -> Result<(), Failure> {
+    let (s, controller, description) = scenario::load(&a.scenario, a.controller.as_deref())?;
+    let r = guidance::simulate(&s).map_err(|e| match e {
+        guidance::Error::Diverged { .. } => Failure::NoSolution(e.into()),
+        _ => Failure::BadInput(e.into()),
+    })?;
+    let summary = scenario::summary(&s, &r, &controller, &description);
+    if let Some(p) = &a.out {
+        std::fs::write(p, scenario::csv(&r))
+            .with_context(|| format!("cannot write {}", p.display()))?;
+    }
+    if let Some(dir) = &a.report {
+        report::write_simulation(dir, &r, &summary).map_err(Failure::BadInput)?;
+    }
+    let mut stdout = std::io::stdout().lock();
+    let text = if a.json {
+        format!(
+            "{}\n",
+            serde_json::to_string_pretty(&scenario::metrics_json(&r))
+                .context("serialising the metrics")?
+        )
+    } else {
+        summary
+    };
+    let _ = stdout.write_all(text.as_bytes());
+    Ok(())
+}
+
 fn run(cli: Cli) -> Result<(), Failure> {
+    if let Some(Command::Simulate(a)) = cli.command {
+        return simulate(a);
+    }
+    let cli = cli.design;
     check_positive("--gamma", cli.gamma)?;
     check_positive("--gamma-max", cli.gamma_max)?;
     if let Some(t) = cli.tol {

@@ -10,11 +10,11 @@ use plotters::prelude::*;
 use std::path::Path;
 
 /// One curve of a plot.
-struct Curve {
-    label: String,
-    pts: Vec<(f64, f64)>,
-    color: RGBColor,
-    dashed: bool,
+pub(crate) struct Curve {
+    pub label: String,
+    pub pts: Vec<(f64, f64)>,
+    pub color: RGBColor,
+    pub dashed: bool,
 }
 
 const BLUE_: RGBColor = RGBColor(31, 119, 180);
@@ -104,7 +104,11 @@ fn panel<DB: DrawingBackend>(
                 .draw_series(DashedLineSeries::new(pts, 8, 5, style))
                 .map_err(perr)?
                 .label(c.label.clone())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
+                .legend(move |(x, y)| {
+                    EmptyElement::at((x, y))
+                        + PathElement::new(vec![(0, 0), (7, 0)], color.stroke_width(2))
+                        + PathElement::new(vec![(12, 0), (20, 0)], color.stroke_width(2))
+                });
         } else {
             chart
                 .draw_series(LineSeries::new(pts, style))
@@ -434,4 +438,87 @@ fn escape(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
+}
+
+const RED_: RGBColor = RGBColor(214, 39, 40);
+
+/// The simulation report: `trajectory.svg` (seabed, depth and altitude against x, as the
+/// paper's Figures 8–11), `thrust.svg`, and `index.html` with the summary.
+pub fn write_simulation(dir: &Path, r: &guidance::SimResult, summary: &str) -> Result<Vec<String>> {
+    std::fs::create_dir_all(dir)
+        .with_context(|| format!("cannot create the report directory {}", dir.display()))?;
+    let xs = |f: &dyn Fn(&guidance::Sample) -> f64| -> Vec<(f64, f64)> {
+        r.samples.iter().map(|s| (s.x, f(s))).collect()
+    };
+    let curves = [
+        Curve {
+            label: "seabed z_b(x)".into(),
+            pts: xs(&|s| s.seabed),
+            color: BLACK,
+            dashed: true,
+        },
+        Curve {
+            label: "depth z".into(),
+            pts: xs(&|s| s.z),
+            color: RED_,
+            dashed: false,
+        },
+        Curve {
+            label: "altitude h".into(),
+            pts: xs(&|s| s.h),
+            color: BLUE_,
+            dashed: true,
+        },
+        Curve {
+            label: "reference z_ref".into(),
+            pts: xs(&|s| s.z_ref),
+            color: GREY_,
+            dashed: false,
+        },
+    ];
+    svg(&dir.join("trajectory.svg"), (1000, 560), |a| {
+        panel(
+            a,
+            "Depth, altitude and seabed (cf. the paper's Figures 8–11)",
+            "x (m)",
+            "z, h (m)",
+            false,
+            &curves,
+            &[],
+            (-1e4, 1e4),
+        )
+    })?;
+    let thrust: Vec<(f64, f64)> = r.samples.iter().map(|s| (s.t, s.thrust)).collect();
+    svg(&dir.join("thrust.svg"), (1000, 400), |a| {
+        panel(
+            a,
+            "Thrust F_z",
+            "t (s)",
+            "N",
+            false,
+            &[Curve {
+                label: "F_z".into(),
+                pts: thrust,
+                color: ORANGE_,
+                dashed: false,
+            }],
+            &[],
+            (-1e9, 1e9),
+        )
+    })?;
+    let mut html = String::from(
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>hinf-design simulation</title>\n\
+         <style>body{font-family:sans-serif;max-width:1040px;margin:2em auto;color:#222}pre{background:#f4f4f4;padding:1em}img{max-width:100%;border:1px solid #ddd}</style>\n\
+         </head><body>\n<h1>hinf-design simulation</h1>\n<pre>",
+    );
+    html.push_str(&escape(summary));
+    html.push_str("</pre>\n<figure><img src=\"trajectory.svg\" alt=\"trajectory\"><figcaption>Seabed (black dashed), depth (red), altitude (blue dashed) and the reference (grey) against x.</figcaption></figure>\n");
+    html.push_str("<figure><img src=\"thrust.svg\" alt=\"thrust\"><figcaption>Thrust against time.</figcaption></figure>\n</body></html>\n");
+    std::fs::write(dir.join("index.html"), html)
+        .with_context(|| format!("cannot write {}", dir.join("index.html").display()))?;
+    Ok(vec![
+        "trajectory.svg".into(),
+        "thrust.svg".into(),
+        "index.html".into(),
+    ])
 }

@@ -38,6 +38,9 @@ pub struct Guards {
     /// vehicle's depth, its top unknown: it counts as this much higher (m), so the vehicle
     /// climbs a wall until the echo stops, and crosses its crest with this clearance.
     pub wall_allowance: f64,
+    /// The shortest time constant (s) of the reference's approach to an equilibrium of the
+    /// field: where the field is steeper, the command gain is reduced.
+    pub min_time_constant: f64,
 }
 
 impl Default for Guards {
@@ -53,6 +56,7 @@ impl Default for Guards {
             lookahead_time: 20.0,
             climb_rate: 0.3,
             wall_allowance: 2.0,
+            min_time_constant: 2.0,
         }
     }
 }
@@ -177,14 +181,26 @@ impl Law {
         let g = &self.guards;
         // In altitude mode without any altitude, attraction has nothing to act on.
         let h_for_force = if h.is_finite() { h } else { 1e6 };
-        let mut f = match &self.mode {
-            Mode::Altitude(_) if !h.is_finite() => 0.0,
-            m => m.force(z, h_for_force, g.rho_min),
+        let total = |z: f64, h: f64| -> f64 {
+            let f = match &self.mode {
+                Mode::Altitude(_) if !h_for_force.is_finite() || h >= 1e6 => 0.0,
+                m => m.force(z, h, g.rho_min),
+            };
+            f - crate::fields::repulsive(-z, g.surface_gain, g.surface_range, g.rho_min)
         };
-        f -= crate::fields::repulsive(-z, g.surface_gain, g.surface_range, g.rho_min);
+        let f = total(z, h_for_force);
+        // dz_ref/dt = k·F makes a first-order loop around an equilibrium with time constant
+        // 1/(k·|dF/dz|). Near an obstacle the repulsion is steep (∝ 1/ρ³) and that loop
+        // would outrun the vehicle's (≈ 1.5 s): the gain is reduced so that the time
+        // constant is never below `min_time_constant`.
+        let dz = 0.01;
+        let slope =
+            (total(z + dz, h_for_force + dz) - total(z - dz, h_for_force - dz)) / (2.0 * dz);
+        let k = self.mode.command_gain();
+        let k_eff = k / (k.abs() * slope.abs() * g.min_time_constant).max(1.0);
         self.force = f;
         self.h_used = h;
-        self.rate = (self.mode.command_gain() * f).clamp(-g.rate_limit, g.rate_limit);
+        self.rate = (k_eff * f).clamp(-g.rate_limit, g.rate_limit);
     }
 
     /// The held reference rate dz_ref/dt (m/s).
@@ -195,6 +211,9 @@ impl Law {
     /// Advances the reference by dt with the held rate and applies the guards; `z` is the
     /// measured depth.
     pub fn advance(&mut self, dt: f64, z: f64) {
+        if !(z.is_finite() && dt.is_finite()) {
+            return;
+        }
         let g = &self.guards;
         let mut r = self.z_ref + self.rate * dt;
         r = r.clamp(z - g.lead, z + g.lead);

@@ -118,6 +118,8 @@ pub struct Metrics {
     pub rms_target_error: f64,
     /// Largest |F_z| (N).
     pub peak_thrust: f64,
+    /// RMS of F_z (N): the actuator activity.
+    pub rms_thrust: f64,
 }
 
 /// The result of a run.
@@ -284,8 +286,9 @@ pub fn simulate(s: &Scenario) -> Result<SimResult> {
         rms_error: 0.0,
         rms_target_error: 0.0,
         peak_thrust: 0.0,
+        rms_thrust: 0.0,
     };
-    let (mut sum_e2, mut sum_t2) = (0.0, 0.0);
+    let (mut sum_e2, mut sum_t2, mut sum_f2) = (0.0, 0.0, 0.0);
     let target_error = |z: f64, h: f64| match &s.mode {
         Mode::Depth(p) => z - p.z_d,
         Mode::Altitude(p) => h - p.h_d,
@@ -341,6 +344,7 @@ pub fn simulate(s: &Scenario) -> Result<SimResult> {
         m.deepest_z = m.deepest_z.min(z);
         m.shallowest_z = m.shallowest_z.max(z);
         m.peak_thrust = m.peak_thrust.max(f.abs());
+        sum_f2 += f * f;
         sum_e2 += (law.z_ref - z).powi(2);
         sum_t2 += target_error(z, h).powi(2);
         if step % per == 0 || step == steps {
@@ -376,11 +380,15 @@ pub fn simulate(s: &Scenario) -> Result<SimResult> {
         for i in 0..n {
             st[i] += s.dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
         }
+        if !st.iter().all(|v| v.is_finite()) {
+            return Err(Error::Diverged { t: t + s.dt });
+        }
         law.advance(s.dt, st[1] + n_held);
     }
     let count = (steps + 1) as f64;
     m.rms_error = (sum_e2 / count).sqrt();
     m.rms_target_error = (sum_t2 / count).sqrt();
+    m.rms_thrust = (sum_f2 / count).sqrt();
     m.collided = m.min_altitude <= 0.0;
     m.surfaced = m.shallowest_z > 0.0;
     if let Mode::Altitude(p) = &s.mode {

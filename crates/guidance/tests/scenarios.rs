@@ -138,11 +138,9 @@ fn altitude_cases_follow_the_bottom_and_respect_z_max() {
         show(&format!("altitude z_max {z_max} look {look}"), &r);
         let m = &r.metrics;
         assert!(!m.collided && !m.surfaced && !m.z_max_violated);
-        // Bottom following within 0.1 m on the flats (after 8 m of each flat).
-        for (a, b) in [(18.0, 35.0), (43.0, 45.0), (73.0, 75.0), (108.0, 120.0)] {
-            let _ = (a, b);
-        }
-        let flats = [(8.0, 10.0), (43.0, 45.0), (73.0, 75.0), (110.0, 120.0)];
+        // Bottom following within 0.1 m on the flats, once past their first 8 m (the first
+        // flat, x < 10, is the initial dive).
+        let flats = [(43.0, 45.0), (73.0, 75.0), (110.0, 120.0)];
         for (a, b) in flats {
             for s in r.samples.iter().filter(|s| (a..=b).contains(&s.x)) {
                 if z_max == -15.0 {

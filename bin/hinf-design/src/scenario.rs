@@ -1,0 +1,402 @@
+//! `hinf-design simulate`: the scenario file, the controller, and the run's outputs.
+//!
+//! Scenario JSON (every field but `seabed` optional; missing ones take the paper's values):
+//! `mode` ("depth" | "altitude"), `speed` (m/s), `duration` (s), `dt`, `guidance_period`,
+//! `seabed` ([[x, z], …]), `start` {x, z}, `depth` {z_d, k_az, l_z, k_rh, h0, k_z},
+//! `altitude` {h_d, k_ah, l_h, k_rz, r0, z_max, k_h}, `controller` ("hinf" | "pid" |
+//! {"pid": {kp, ki, kd, tf}} | a model), `disturbance` {input_sine: {amplitude, omega},
+//! input_random_std, sensor_sine: {amplitude, omega}, sensor_random_std, hold, seed},
+//! `noise` {depth_std, altimeter_std, outlier_rate, seed}, `thrust_limit` (N), `lookahead`
+//! (bool, default true), `altimeters` {range_down, range_slant, range_forward},
+//! `description` (text).
+
+use crate::input;
+use anyhow::{anyhow, bail, Context, Result};
+use guidance::{AltitudeMode, DepthMode, Disturbance, Mode, Pid, Scenario, Seabed, SimResult};
+use serde_json::{json, Map, Value};
+use std::path::Path;
+
+fn obj<'a>(v: &'a Value, what: &str) -> Result<&'a Map<String, Value>> {
+    v.as_object()
+        .ok_or_else(|| anyhow!("{what} must be a JSON object"))
+}
+
+fn keys(m: &Map<String, Value>, allowed: &[&str], what: &str) -> Result<()> {
+    for k in m.keys() {
+        if !allowed.contains(&k.as_str()) {
+            bail!(
+                "{what}: unknown key \"{k}\" (allowed here: {})",
+                allowed.join(", ")
+            );
+        }
+    }
+    Ok(())
+}
+
+fn num(m: &Map<String, Value>, k: &str, default: f64, what: &str) -> Result<f64> {
+    match m.get(k) {
+        None => Ok(default),
+        Some(v) => {
+            let x = v
+                .as_f64()
+                .ok_or_else(|| anyhow!("{what}.{k} must be a number"))?;
+            if !x.is_finite() {
+                bail!("{what}.{k} must be finite");
+            }
+            Ok(x)
+        }
+    }
+}
+
+fn seed(m: &Map<String, Value>, k: &str, default: u64, what: &str) -> Result<u64> {
+    match m.get(k) {
+        None => Ok(default),
+        Some(v) => v
+            .as_u64()
+            .ok_or_else(|| anyhow!("{what}.{k} must be a non-negative integer")),
+    }
+}
+
+fn sine(v: Option<&Value>, what: &str) -> Result<Option<(f64, f64)>> {
+    let Some(v) = v else { return Ok(None) };
+    let m = obj(v, what)?;
+    keys(m, &["amplitude", "omega"], what)?;
+    Ok(Some((
+        num(m, "amplitude", 0.0, what)?,
+        num(m, "omega", 1.0, what)?,
+    )))
+}
+
+/// The paper's H∞ controller, synthesised: the central controller of its eq. (24) problem
+/// at γ = 0.9757811 on the plant of eq. (42) with the weights of eq. (43).
+pub fn paper_hinf() -> Result<lti::StateSpace> {
+    let g = lti::tf(&[0.0095], &[1.0, 0.96, 0.0])?.to_ss()?;
+    let w1 = lti::tf(&[10.0], &[100.0, 1.0])?.to_ss()?;
+    let w2 = lti::tf(&[1e-3], &[1.0])?.to_ss()?;
+    let w3 = lti::tf(&[1.0, 550.0], &[300.0, 800.0])?.to_ss()?;
+    let p = weights::augw_with(
+        &g,
+        Some(&w1),
+        Some(&w2),
+        Some(&w3),
+        weights::Exogenous::ReferenceDisturbanceNoise,
+    )?;
+    Ok(hinf::hinfsyn_at(
+        &p.plant,
+        p.nmeas,
+        p.ncon,
+        0.9757811,
+        &hinf::HinfsynOptions::default(),
+    )?
+    .k)
+}
+
+/// A controller from a value: "hinf", "pid", {"pid": {...}}, a model, or a design result
+/// (an object with a "controller" key).
+pub fn controller(v: &Value, what: &str) -> Result<(lti::StateSpace, String)> {
+    match v {
+        Value::String(s) if s == "hinf" => Ok((paper_hinf()?, "H∞ (the paper's K, γ = 0.9757811)".into())),
+        Value::String(s) if s == "pid" => Ok((Pid::default().to_ss()?, "PID (default gains)".into())),
+        Value::String(s) => bail!("{what}: unknown controller \"{s}\" (use \"hinf\", \"pid\", {{\"pid\": {{…}}}} or a model)"),
+        Value::Object(m) if m.contains_key("pid") => {
+            keys(m, &["pid"], what)?;
+            let p = obj(&m["pid"], &format!("{what}.pid"))?;
+            keys(p, &["kp", "ki", "kd", "tf"], &format!("{what}.pid"))?;
+            let d = Pid::default();
+            let w = format!("{what}.pid");
+            let pid = Pid { kp: num(p, "kp", d.kp, &w)?, ki: num(p, "ki", d.ki, &w)?, kd: num(p, "kd", d.kd, &w)?, tf: num(p, "tf", d.tf, &w)? };
+            Ok((pid.to_ss().with_context(|| w.clone())?, format!("PID (kp {}, ki {}, kd {}, tf {})", pid.kp, pid.ki, pid.kd, pid.tf)))
+        }
+        Value::Object(m) if m.contains_key("controller") => {
+            let k = input::model(&m["controller"], &format!("{what}.controller"))?;
+            Ok((k, "the controller of a design result".into()))
+        }
+        _ => Ok((input::model(v, what)?, "a state-space model".into())),
+    }
+}
+
+/// Reads a scenario file; returns the scenario and a description of its controller.
+pub fn load(path: &Path, controller_file: Option<&Path>) -> Result<(Scenario, String, String)> {
+    let file = path.display().to_string();
+    let v = input::read_json(path)?;
+    let m = obj(&v, &file)?;
+    keys(
+        m,
+        &[
+            "mode",
+            "speed",
+            "duration",
+            "dt",
+            "guidance_period",
+            "seabed",
+            "start",
+            "depth",
+            "altitude",
+            "controller",
+            "disturbance",
+            "noise",
+            "thrust_limit",
+            "lookahead",
+            "altimeters",
+            "description",
+        ],
+        &file,
+    )?;
+    let mode_name = match m.get("mode") {
+        None => "depth",
+        Some(Value::String(s)) if s == "depth" || s == "altitude" => s.as_str(),
+        Some(other) => bail!("{file}: mode must be \"depth\" or \"altitude\", got {other}"),
+    };
+    let mode = if mode_name == "depth" {
+        if m.contains_key("altitude") {
+            bail!("{file}: an \"altitude\" block needs mode \"altitude\"");
+        }
+        let d = DepthMode::default();
+        let w = format!("{file}: depth");
+        let b = match m.get("depth") {
+            Some(v) => obj(v, &w)?.clone(),
+            None => Map::new(),
+        };
+        keys(&b, &["z_d", "k_az", "l_z", "k_rh", "h0", "k_z"], &w)?;
+        Mode::Depth(DepthMode {
+            z_d: num(&b, "z_d", d.z_d, &w)?,
+            k_az: num(&b, "k_az", d.k_az, &w)?,
+            l_z: num(&b, "l_z", d.l_z, &w)?,
+            k_rh: num(&b, "k_rh", d.k_rh, &w)?,
+            h0: num(&b, "h0", d.h0, &w)?,
+            k_z: num(&b, "k_z", d.k_z, &w)?,
+        })
+    } else {
+        if m.contains_key("depth") {
+            bail!("{file}: a \"depth\" block needs mode \"depth\"");
+        }
+        let d = AltitudeMode::default();
+        let w = format!("{file}: altitude");
+        let b = match m.get("altitude") {
+            Some(v) => obj(v, &w)?.clone(),
+            None => Map::new(),
+        };
+        keys(
+            &b,
+            &["h_d", "k_ah", "l_h", "k_rz", "r0", "z_max", "k_h"],
+            &w,
+        )?;
+        Mode::Altitude(AltitudeMode {
+            h_d: num(&b, "h_d", d.h_d, &w)?,
+            k_ah: num(&b, "k_ah", d.k_ah, &w)?,
+            l_h: num(&b, "l_h", d.l_h, &w)?,
+            k_rz: num(&b, "k_rz", d.k_rz, &w)?,
+            r0: num(&b, "r0", d.r0, &w)?,
+            z_max: num(&b, "z_max", d.z_max, &w)?,
+            k_h: num(&b, "k_h", d.k_h, &w)?,
+        })
+    };
+    for (k, lo) in [("l_z", 0.0), ("h0", 0.0), ("l_h", 0.0), ("r0", 0.0)] {
+        let bad = match &mode {
+            Mode::Depth(p) => (k == "l_z" && p.l_z <= lo) || (k == "h0" && p.h0 <= lo),
+            Mode::Altitude(p) => (k == "l_h" && p.l_h <= lo) || (k == "r0" && p.r0 <= lo),
+        };
+        if bad {
+            bail!("{file}: {mode_name}.{k} must be positive");
+        }
+    }
+    let seabed_v = m
+        .get("seabed")
+        .ok_or_else(|| anyhow!("{file}: missing \"seabed\" ([[x, z], …])"))?;
+    let pts = input::matrix(seabed_v, &format!("{file}: seabed"))?;
+    if pts.ncols() != 2 || pts.nrows() == 0 {
+        bail!(
+            "{file}: seabed must be a list of [x, z] points, got {}×{}",
+            pts.nrows(),
+            pts.ncols()
+        );
+    }
+    let pts: Vec<(f64, f64)> = (0..pts.nrows())
+        .map(|i| (pts[(i, 0)], pts[(i, 1)]))
+        .collect();
+    let seabed = Seabed::new(&pts).with_context(|| file.clone())?;
+    let start = match m.get("start") {
+        None => (pts[0].0, -0.5),
+        Some(v) => {
+            let s = obj(v, &format!("{file}: start"))?;
+            keys(s, &["x", "z"], &format!("{file}: start"))?;
+            (
+                num(s, "x", pts[0].0, &format!("{file}: start"))?,
+                num(s, "z", -0.5, &format!("{file}: start"))?,
+            )
+        }
+    };
+    let (controller_ss, controller_name) = match controller_file {
+        Some(p) => {
+            let v = input::read_json(p)?;
+            controller(&v, &p.display().to_string())?
+        }
+        None => controller(
+            m.get("controller").unwrap_or(&json!("hinf")),
+            &format!("{file}: controller"),
+        )?,
+    };
+    let mut dist = Disturbance::default();
+    if let Some(v) = m.get("disturbance") {
+        let w = format!("{file}: disturbance");
+        let d = obj(v, &w)?;
+        keys(
+            d,
+            &[
+                "input_sine",
+                "input_random_std",
+                "sensor_sine",
+                "sensor_random_std",
+                "hold",
+                "seed",
+            ],
+            &w,
+        )?;
+        dist = Disturbance {
+            input_sine: sine(d.get("input_sine"), &format!("{w}.input_sine"))?,
+            input_random_std: num(d, "input_random_std", 0.0, &w)?,
+            sensor_sine: sine(d.get("sensor_sine"), &format!("{w}.sensor_sine"))?,
+            sensor_random_std: num(d, "sensor_random_std", 0.0, &w)?,
+            hold: num(d, "hold", dist.hold, &w)?,
+            seed: seed(d, "seed", dist.seed, &w)?,
+        };
+    }
+    let mut noise = guidance::sensors::Noise::default();
+    if let Some(v) = m.get("noise") {
+        let w = format!("{file}: noise");
+        let n = obj(v, &w)?;
+        keys(
+            n,
+            &["depth_std", "altimeter_std", "outlier_rate", "seed"],
+            &w,
+        )?;
+        noise = guidance::sensors::Noise {
+            depth_std: num(n, "depth_std", 0.0, &w)?,
+            altimeter_std: num(n, "altimeter_std", 0.0, &w)?,
+            outlier_rate: num(n, "outlier_rate", 0.0, &w)?,
+            seed: seed(n, "seed", 1, &w)?,
+        };
+    }
+    let mut altimeters = guidance::sensors::Altimeters::default();
+    if let Some(v) = m.get("altimeters") {
+        let w = format!("{file}: altimeters");
+        let a = obj(v, &w)?;
+        keys(a, &["range_down", "range_slant", "range_forward"], &w)?;
+        altimeters = guidance::sensors::Altimeters {
+            range_down: num(a, "range_down", altimeters.range_down, &w)?,
+            range_slant: num(a, "range_slant", altimeters.range_slant, &w)?,
+            range_forward: num(a, "range_forward", altimeters.range_forward, &w)?,
+        };
+    }
+    let thrust_limit = match m.get("thrust_limit") {
+        None | Some(Value::Null) => None,
+        Some(_) => Some(num(m, "thrust_limit", 0.0, &file)?),
+    };
+    let lookahead = match m.get("lookahead") {
+        None => true,
+        Some(Value::Bool(b)) => *b,
+        Some(_) => bail!("{file}: lookahead must be true or false"),
+    };
+    let speed = num(m, "speed", 0.5, &file)?;
+    let default_duration = if speed > 0.0 {
+        (pts[pts.len() - 1].0 - start.0).max(10.0) / speed
+    } else {
+        100.0
+    };
+    let description = match m.get("description") {
+        None => String::new(),
+        Some(Value::String(s)) => s.clone(),
+        Some(_) => bail!("{file}: description must be a string"),
+    };
+    let s = Scenario {
+        mode,
+        speed,
+        duration: num(m, "duration", default_duration, &file)?,
+        dt: num(m, "dt", 0.01, &file)?,
+        guidance_period: num(m, "guidance_period", 0.1, &file)?,
+        seabed,
+        start,
+        controller: controller_ss,
+        disturbance: dist,
+        noise,
+        thrust_limit,
+        lookahead,
+        model: guidance::HeaveModel::default(),
+        altimeters,
+        guards: guidance::Guards::default(),
+    };
+    Ok((s, controller_name, description))
+}
+
+/// The metrics object of `simulate --json`.
+pub fn metrics_json(r: &SimResult) -> Value {
+    let m = &r.metrics;
+    json!({
+        "min_altitude": m.min_altitude,
+        "min_altitude_x": m.min_altitude_x,
+        "deepest_z": m.deepest_z,
+        "shallowest_z": m.shallowest_z,
+        "collided": m.collided,
+        "surfaced": m.surfaced,
+        "z_max_violated": m.z_max_violated,
+        "final_error": m.final_error,
+        "rms_error": m.rms_error,
+        "rms_target_error": m.rms_target_error,
+        "peak_thrust": m.peak_thrust,
+        "rms_thrust": m.rms_thrust,
+    })
+}
+
+/// The time series as CSV.
+pub fn csv(r: &SimResult) -> String {
+    let mut s = String::from("t,x,z,z_ref,h,seabed,F_z\n");
+    for p in &r.samples {
+        s.push_str(&format!(
+            "{},{},{},{},{},{},{}\n",
+            p.t, p.x, p.z, p.z_ref, p.h, p.seabed, p.thrust
+        ));
+    }
+    s
+}
+
+/// A human summary of a run.
+pub fn summary(s: &Scenario, r: &SimResult, controller: &str, description: &str) -> String {
+    let m = &r.metrics;
+    let mode = match &s.mode {
+        Mode::Depth(p) => format!("depth mode, z_d = {} m", p.z_d),
+        Mode::Altitude(p) => format!("altitude mode, h_d = {} m, z_max = {} m", p.h_d, p.z_max),
+    };
+    let yes = |b: bool| if b { "YES" } else { "no" };
+    let mut out = String::new();
+    if !description.is_empty() {
+        out.push_str(&format!("{description}\n"));
+    }
+    out.push_str(&format!(
+        "simulation: {mode}, {} m/s for {} s, controller {controller}, look-ahead {}\n\
+         \x20 min altitude {:.3} m at x = {:.1} m\n\
+         \x20 depth range [{:.3}, {:.3}] m\n\
+         \x20 collided: {}   surfaced: {}   below z_max: {}\n\
+         \x20 final error {:.4} m, RMS tracking error {:.4} m, RMS target error {:.4} m\n\
+         \x20 peak thrust {:.1} N, RMS thrust {:.2} N\n",
+        s.speed,
+        s.duration,
+        if s.lookahead {
+            "on"
+        } else {
+            "off (the paper's method)"
+        },
+        m.min_altitude,
+        m.min_altitude_x,
+        m.deepest_z,
+        m.shallowest_z,
+        yes(m.collided),
+        yes(m.surfaced),
+        yes(m.z_max_violated),
+        m.final_error,
+        m.rms_error,
+        m.rms_target_error,
+        m.peak_thrust,
+        m.rms_thrust
+    ));
+    out
+}

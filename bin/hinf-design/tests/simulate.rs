@@ -1,0 +1,217 @@
+//! `hinf-design simulate` end to end: the paper's scenarios and their claims, the outputs,
+//! harder seabeds through --json, the Figure 7 comparison, and bad scenario files.
+
+use assert_cmd::Command;
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn scenario(name: &str) -> String {
+    root()
+        .join("examples/scenarios")
+        .join(name)
+        .display()
+        .to_string()
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("hinf-design-sim-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+fn run(args: &[&str]) -> (i32, String, String) {
+    let out = Command::cargo_bin("hinf-design")
+        .unwrap()
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn metrics(path: &str, extra: &[&str]) -> Value {
+    let mut args = vec!["simulate", "--scenario", path, "--json"];
+    args.extend(extra);
+    let (code, out, err) = run(&args);
+    assert_eq!(code, 0, "{path}: {err}");
+    serde_json::from_str(&out).unwrap()
+}
+
+fn safe(m: &Value) -> bool {
+    m["collided"] == Value::Bool(false)
+        && m["surfaced"] == Value::Bool(false)
+        && m["z_max_violated"] == Value::Bool(false)
+}
+
+#[test]
+fn the_papers_scenarios_behave_as_described() {
+    for f in [
+        "depth_case1.json",
+        "depth_case2.json",
+        "altitude_case1.json",
+        "altitude_case2.json",
+        "tank_depth_repulsion.json",
+        "tank_altitude_0.3.json",
+        "tank_altitude_0.4.json",
+    ] {
+        let m = metrics(&scenario(f), &[]);
+        assert!(safe(&m), "{f}: {m}");
+        for key in [
+            "min_altitude",
+            "min_altitude_x",
+            "deepest_z",
+            "shallowest_z",
+            "final_error",
+            "rms_error",
+            "peak_thrust",
+        ] {
+            assert!(m[key].is_number(), "{f}: {key}");
+        }
+    }
+    // Case 1 returns to −5 m after the hill; case 2 never below −7 m.
+    let m = metrics(&scenario("depth_case1.json"), &[]);
+    assert!(m["final_error"].as_f64().unwrap().abs() < 0.05);
+    let m = metrics(&scenario("depth_case2.json"), &[]);
+    assert!(m["deepest_z"].as_f64().unwrap() > -7.05);
+    // Altitude case 2 never below z_max = −10 m.
+    let m = metrics(&scenario("altitude_case2.json"), &[]);
+    assert!(m["deepest_z"].as_f64().unwrap() > -10.0);
+    // The tank trial without repulsion passes 0.7 m above the desk; with it, higher.
+    let without = metrics(&scenario("tank_depth_no_repulsion.json"), &[]);
+    let with = metrics(&scenario("tank_depth_repulsion.json"), &[]);
+    let (a, b) = (
+        without["min_altitude"].as_f64().unwrap(),
+        with["min_altitude"].as_f64().unwrap(),
+    );
+    assert!((a - 0.7).abs() < 0.02 && b > a + 0.2, "{a} {b}");
+}
+
+#[test]
+fn outputs_csv_report_and_a_saved_controller() {
+    let csv = scratch("run.csv");
+    let report = scratch("report");
+    let (code, out, err) = run(&[
+        "simulate",
+        "--scenario",
+        &scenario("depth_case2.json"),
+        "--out",
+        csv.to_str().unwrap(),
+        "--report",
+        report.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("collided: no"), "{out}");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert!(text.starts_with("t,x,z,z_ref,h,seabed,F_z\n"));
+    assert!(text.lines().count() > 1000);
+    for f in ["trajectory.svg", "thrust.svg", "index.html"] {
+        assert!(
+            std::fs::metadata(report.join(f)).unwrap().len() > 500,
+            "{f}"
+        );
+    }
+    // A design result saved with --out flies as the controller.
+    let k = scratch("k.json");
+    let (code, _, err) = run(&[
+        "--plant",
+        &root().join("examples/heave.json").display().to_string(),
+        "--weights",
+        &root().join("examples/w.json").display().to_string(),
+        "--exogenous",
+        "rdn",
+        "--gamma",
+        "0.9757811",
+        "--out",
+        k.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let a = metrics(
+        &scenario("depth_case1.json"),
+        &["--controller", k.to_str().unwrap()],
+    );
+    let b = metrics(&scenario("depth_case1.json"), &[]);
+    assert!(
+        (a["min_altitude"].as_f64().unwrap() - b["min_altitude"].as_f64().unwrap()).abs() < 1e-6
+    );
+}
+
+#[test]
+fn harder_seabeds_through_the_cli() {
+    let cases = [
+        r#"{"mode": "depth", "speed": 1.0, "seabed": [[0, -12], [40, -12], [40, -5], [90, -5]], "depth": {"z_d": -9}, "noise": {"altimeter_std": 0.05, "outlier_rate": 0.05, "seed": 3}}"#,
+        r#"{"mode": "altitude", "speed": 1.0, "seabed": [[0, -14], [30, -14], [36, -4], [70, -4], [76, -14], [110, -14]], "altitude": {"z_max": -13}}"#,
+        r#"{"mode": "depth", "speed": 0.8, "seabed": [[0, -10], [30, -10], [40, -1.5], [45, -1.5], [55, -10], [90, -10]], "depth": {"z_d": -6}}"#,
+        r#"{"mode": "altitude", "speed": 0.7, "seabed": [[0, -6], [30, -6], [30, -13], [32, -13], [32, -6], [80, -6]], "noise": {"depth_std": 0.02, "altimeter_std": 0.1, "outlier_rate": 0.1, "seed": 9}}"#,
+    ];
+    for (i, c) in cases.iter().enumerate() {
+        let p = scratch(&format!("hard{i}.json"));
+        std::fs::write(&p, c).unwrap();
+        let m = metrics(p.to_str().unwrap(), &[]);
+        assert!(safe(&m), "case {i}: {m}");
+    }
+}
+
+#[test]
+fn figure_7_comparison_reports_both_controllers() {
+    for d in ["sine", "random"] {
+        let h = metrics(&scenario(&format!("fig7_hinf_{d}.json")), &[]);
+        let p = metrics(&scenario(&format!("fig7_pid_{d}.json")), &[]);
+        let (eh, ep) = (
+            h["rms_target_error"].as_f64().unwrap(),
+            p["rms_target_error"].as_f64().unwrap(),
+        );
+        println!(
+            "{d}: RMS depth error H∞ {eh:.4} m, PID {ep:.4} m; RMS thrust H∞ {:.2} N, PID {:.2} N",
+            h["rms_thrust"], p["rms_thrust"]
+        );
+        assert!(eh < 0.05 && ep < 0.05);
+    }
+}
+
+#[test]
+fn bad_scenarios_exit_2_with_the_field_named() {
+    let cases = [
+        ("{\"speed\": 0.5}", "seabed"),
+        ("{\"seabed\": [[0, -5], [-1, -5]]}", "x must not decrease"),
+        ("{\"seabed\": [[0, -5]], \"mode\": \"sideways\"}", "mode"),
+        ("{\"seabed\": [[0, -5]], \"depht\": {}}", "unknown key \"depht\""),
+        ("{\"seabed\": [[0, -5]], \"depth\": {\"z_d\": \"deep\"}}", "z_d"),
+        ("{\"seabed\": [[0, -5]], \"dt\": 0}", "dt"),
+        ("{\"seabed\": [[0, -5]], \"dt\": 1e-9, \"duration\": 1e5}", "dt"),
+        ("{\"seabed\": [[0, -5]], \"controller\": \"lqr\"}", "unknown controller"),
+        ("{\"seabed\": [[0, -5]], \"controller\": {\"A\": [[1]], \"B\": [[1], [2]], \"C\": [[1]], \"D\": [[0]]}}", "B"),
+        ("{\"seabed\": [[0, -5]], \"noise\": {\"outlier_rate\": 2}}", "outlier_rate"),
+        ("{\"seabed\": [[0, -5]], \"mode\": \"altitude\", \"depth\": {}}", "\"depth\" block"),
+        ("{\"seabed\": [[0, -5, 1]]}", "[x, z]"),
+        ("{\"seabed\": [[0, -5]], \"lookahead\": 1}", "lookahead"),
+        ("{\"seabed\": [[0, -5]], \"thrust_limit\": -3}", "thrust_limit"),
+        ("{\"seabed\": [[0, -5]],}", "line 1"),
+    ];
+    for (i, (text, fragment)) in cases.iter().enumerate() {
+        let p = scratch(&format!("bad{i}.json"));
+        std::fs::write(&p, text).unwrap();
+        let (code, _, err) = run(&["simulate", "--scenario", p.to_str().unwrap()]);
+        assert_eq!(code, 2, "{text}: {err}");
+        assert!(
+            err.contains(fragment),
+            "{text}: stderr lacks {fragment:?}: {err}"
+        );
+        assert!(!err.contains("panicked"));
+    }
+    // An unstable controller diverges: exit 1.
+    let p = scratch("unstable.json");
+    std::fs::write(
+        &p,
+        r#"{"seabed": [[0, -50]], "controller": {"num": [-500], "den": [1]}, "duration": 200}"#,
+    )
+    .unwrap();
+    let (code, _, err) = run(&["simulate", "--scenario", p.to_str().unwrap()]);
+    assert_eq!(code, 1, "{err}");
+}
