@@ -18,8 +18,10 @@ pub struct Guards {
     pub rho_min: f64,
     /// Bound on |dz_ref/dt| (m/s).
     pub rate_limit: f64,
-    /// Bound on |z_ref − z| (m).
+    /// Bound on z − z_ref (m): how far the reference may lead the vehicle downwards.
     pub lead: f64,
+    /// Bound on z_ref − z (m) upwards: climbing away from the seabed may lead further.
+    pub lead_up: f64,
     /// The reference stays at least this far below the surface (m).
     pub surface_margin: f64,
     /// Range of a repulsive field of the surface (m), gain `surface_gain`: near the surface
@@ -36,8 +38,17 @@ pub struct Guards {
     pub climb_rate: f64,
     /// A forward (LF) echo at distance d means the seabed at x + d reaches at least the
     /// vehicle's depth, its top unknown: it counts as this much higher (m), so the vehicle
-    /// climbs a wall until the echo stops, and crosses its crest with this clearance.
+    /// climbs a wall until the echo stops, and crosses its crest with this clearance. The
+    /// echo also asks for a climb rate of `(wall_allowance + seabed_margin)·u/d`, which
+    /// adds up (logarithmically in d) to the height of tall walls seen from afar.
     pub wall_allowance: f64,
+    /// The seabed ahead counts as a wall (and the LF echo asks for a climb rate) where it
+    /// rises more steeply than this between the LS and LF echoes (default 0.25, 14°; the
+    /// paper's slopes rise at 0.2).
+    pub steep_gradient: f64,
+    /// The least climb rate (m/s) while a wall is echoed ahead (default 0.5): its top is
+    /// unknown, and climbing early is what gets over tall ones.
+    pub wall_climb_rate: f64,
     /// The shortest time constant (s) of the reference's approach to an equilibrium of the
     /// field: where the field is steeper, the command gain is reduced.
     pub min_time_constant: f64,
@@ -49,6 +60,7 @@ impl Default for Guards {
             rho_min: 0.2,
             rate_limit: 1.5,
             lead: 1.0,
+            lead_up: 2.5,
             surface_margin: 0.3,
             surface_range: 1.5,
             surface_gain: 0.5,
@@ -57,6 +69,8 @@ impl Default for Guards {
             climb_rate: 0.3,
             wall_allowance: 2.0,
             min_time_constant: 2.0,
+            steep_gradient: 0.25,
+            wall_climb_rate: 0.7,
         }
     }
 }
@@ -104,6 +118,8 @@ pub struct Law {
     pub force: f64,
     floor: f64,
     floor_echo: f64,
+    lf_range: Option<f64>,
+    ls_range: Option<f64>,
 }
 
 impl Law {
@@ -124,6 +140,8 @@ impl Law {
             force: 0.0,
             floor: f64::NEG_INFINITY,
             floor_echo: f64::NEG_INFINITY,
+            lf_range: None,
+            ls_range: None,
         }
     }
 
@@ -135,6 +153,8 @@ impl Law {
             let lh = self.lh.push(r.lh);
             let ls = self.ls.push(r.ls);
             let lf = self.lf.push(r.lf);
+            self.lf_range = lf;
+            self.ls_range = ls;
             if let Some(d) = lh {
                 self.seabed_seen.push((x, z - d, false));
             }
@@ -200,7 +220,29 @@ impl Law {
         let k_eff = k / (k.abs() * slope.abs() * g.min_time_constant).max(1.0);
         self.force = f;
         self.h_used = h;
-        self.rate = (k_eff * f).clamp(-g.rate_limit, g.rate_limit);
+        let mut rate = k_eff * f;
+        if self.lookahead {
+            if let Some(d) = self.lf_range {
+                // In depth mode any seabed at the vehicle's depth ahead is an obstacle. In
+                // altitude mode only a wall is (a slope is what the field follows): the
+                // seabed rises more steeply than `steep_gradient` between the LS and LF
+                // echoes, or LS sees nothing.
+                let s = std::f64::consts::FRAC_1_SQRT_2;
+                let steep = matches!(self.mode, Mode::Depth(_))
+                    || match self.ls_range {
+                        None => true,
+                        Some(ds) => {
+                            let run = d - s * ds;
+                            run <= 0.0 || s * ds / run > g.steep_gradient
+                        }
+                    };
+                if steep {
+                    let wall = (g.wall_allowance + g.seabed_margin) * speed.abs() / d.max(0.5);
+                    rate = rate.max(wall.max(g.wall_climb_rate));
+                }
+            }
+        }
+        self.rate = rate.clamp(-g.rate_limit, g.rate_limit);
     }
 
     /// The held reference rate dz_ref/dt (m/s).
@@ -216,7 +258,7 @@ impl Law {
         }
         let g = &self.guards;
         let mut r = self.z_ref + self.rate * dt;
-        r = r.clamp(z - g.lead, z + g.lead);
+        r = r.clamp(z - g.lead, z + g.lead_up);
         let top = -g.surface_margin;
         if self.lookahead {
             let hard = self.floor_echo + g.seabed_margin;
