@@ -137,6 +137,37 @@ fn relative_min_eig(x: &Mat<f64>, q: f64, a: f64, g: f64) -> Result<f64> {
     Ok(if scale == 0.0 { 0.0 } else { ev[0] / scale })
 }
 
+/// An eigenvalue of the Riccati Hamiltonian `[A, −G; −Q, −Aᵀ]` that is certainly on the
+/// imaginary axis, found without the Schur vectors: Van Loan's square-reduced method keeps
+/// a simple eigenvalue of the real matrix W (λ² real and negative) exactly on the axis,
+/// so an axis eigenvalue well separated from every other eigenvalue is a verdict. Anything
+/// less clear (close pairs, small eigenvalues the squared method resolves poorly) returns
+/// None and is left to the Riccati solver.
+fn certainly_on_axis(a: &Mat<f64>, g: &Mat<f64>, q: &Mat<f64>) -> Result<Option<faer::c64>> {
+    if a.nrows() == 0 {
+        return Ok(None);
+    }
+    let spec = riccati::hamiltonian_eigenvalues(a.as_ref(), (-g).as_ref(), (-q).as_ref())?;
+    let ev = &spec.eigenvalues;
+    if ev.iter().any(|l| l.norm_sqr() * 1e-7 <= spec.squared_error) {
+        return Ok(None);
+    }
+    let scale = ev.iter().fold(0.0f64, |m, l| m.max(l.norm())).max(1.0);
+    for (i, l) in ev.iter().enumerate() {
+        if l.re != 0.0 || l.im <= 0.0 {
+            continue;
+        }
+        let isolated = ev
+            .iter()
+            .enumerate()
+            .all(|(j, m)| j == i || (*m - *l).norm() > 1e-6 * scale);
+        if isolated {
+            return Ok(Some(*l));
+        }
+    }
+    Ok(None)
+}
+
 impl Core {
     pub fn new(p: GeneralizedPlant) -> Result<Self> {
         let (m1, m2, p1, p2) = (p.m1(), p.m2(), p.p1(), p.p2());
@@ -164,11 +195,14 @@ impl Core {
 
     /// The γ-test; the solution when feasible. Numerical failures that are not a verdict
     /// on γ (non-finite data, a QR iteration that does not converge) are errors.
+    /// `screen`: first look for certain imaginary-axis eigenvalues of both Hamiltonians
+    /// without Schur vectors (worth it where such failures are likely).
     pub fn test(
         &self,
         gamma: f64,
         are: &riccati::AreOptions,
         psd_tol: f64,
+        screen: bool,
     ) -> Result<(GammaTest, Option<Solution>)> {
         let mut t = GammaTest {
             gamma,
@@ -204,6 +238,27 @@ impl Core {
         let ax = &p.a - &self.b * &rinv_d1t_c1;
         let gx = sym(&(&self.b * &rinv_bt));
         let qx = sym(&(&self.c1t_c1 - self.d1t_c1.transpose() * &rinv_d1t_c1));
+        // The Y data too, so that both Hamiltonians are screened before either Riccati
+        // equation is solved: most infeasible γ fail there, at a third of the cost.
+        let mut rt = self.rt0.clone();
+        for i in 0..p1 {
+            rt[(i, i)] -= g2;
+        }
+        let rtlu = rt.partial_piv_lu();
+        let rtinv_c = rtlu.solve(&self.c);
+        let rtinv_dt1_b1t = rtlu.solve(self.b1_dt1.transpose());
+        let ay = &p.a - &self.b1_dt1 * &rtinv_c;
+        let gy = sym(&(self.c.transpose() * &rtinv_c));
+        let qy = sym(&(&self.b1_b1t - &self.b1_dt1 * &rtinv_dt1_b1t));
+        let ayt = ay.transpose().to_owned();
+        if screen {
+            if let Some(eigenvalue) = certainly_on_axis(&ax, &gx, &qx)? {
+                return fail(t, Infeasibility::XImaginaryAxis { eigenvalue });
+            }
+            if let Some(eigenvalue) = certainly_on_axis(&ayt, &gy, &qy)? {
+                return fail(t, Infeasibility::YImaginaryAxis { eigenvalue });
+            }
+        }
         let x = match riccati::are(ax.as_ref(), gx.as_ref(), qx.as_ref(), are) {
             Ok(s) => s.x,
             Err(riccati::Error::ImaginaryAxisEigenvalue { eigenvalue, .. }) => {
@@ -220,17 +275,6 @@ impl Core {
             return fail(t, Infeasibility::XIndefinite { min_eigenvalue: xe });
         }
         // Y∞.
-        let mut rt = self.rt0.clone();
-        for i in 0..p1 {
-            rt[(i, i)] -= g2;
-        }
-        let rtlu = rt.partial_piv_lu();
-        let rtinv_c = rtlu.solve(&self.c);
-        let rtinv_dt1_b1t = rtlu.solve(self.b1_dt1.transpose());
-        let ay = &p.a - &self.b1_dt1 * &rtinv_c;
-        let gy = sym(&(self.c.transpose() * &rtinv_c));
-        let qy = sym(&(&self.b1_b1t - &self.b1_dt1 * &rtinv_dt1_b1t));
-        let ayt = ay.transpose().to_owned();
         let y = match riccati::are(ayt.as_ref(), gy.as_ref(), qy.as_ref(), are) {
             Ok(s) => s.x,
             Err(riccati::Error::ImaginaryAxisEigenvalue { eigenvalue, .. }) => {

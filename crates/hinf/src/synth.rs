@@ -3,7 +3,7 @@
 use crate::assumptions::{check_assumptions, AssumptionReport, AssumptionTolerances};
 use crate::gamma::{Core, GammaTest, Solution};
 use crate::normalize::{normalize, Normalized};
-use crate::{Error, GeneralizedPlant, Result};
+use crate::{Error, GeneralizedPlant, Infeasibility, Result};
 use faer::Mat;
 use lti::StateSpace;
 
@@ -243,7 +243,7 @@ pub fn hinfsyn_plant_at(
         });
     }
     let prep = prepare(p, opts)?;
-    let (t, sol) = prep.core.test(gamma, &opts.are, opts.psd_tol)?;
+    let (t, sol) = prep.core.test(gamma, &opts.are, opts.psd_tol, false)?;
     let Some(sol) = sol else {
         return Err(Error::Infeasible {
             gamma,
@@ -273,13 +273,13 @@ pub fn hinfsyn(
 ///
 /// 1. the assumptions (A1)–(A4) are checked ([`check_assumptions`]);
 /// 2. the plant is scaled to D12 = [0; I], D21 = [0, I];
-/// 3. from γ₀ = max(1, 2·γ_D11) γ is doubled until feasible (up to `gamma_max`), then
+/// 3. from γ₀ = max(1, 2·γ_D11) γ grows ×8 until feasible (up to `gamma_max`), then
 ///    bisected (geometrically once a positive lower bound is known) until
 ///    `γ_feasible − γ_infeasible ≤ tol·γ_feasible`; at most `max_tests` γ-tests;
 /// 4. the central controller is built at `backoff·γ_feasible` and mapped back;
 /// 5. it is verified: lft(P, K) stable and ‖lft(P, K)‖∞ ≤ γ(1 + verify_tol). When
 ///    rounding in the near-optimal controller lifts the norm above that, the controller is
-///    rebuilt at γ·(1 + 2ʲ·tol), j = 1..=6, and the returned `gamma` says which γ it is.
+///    rebuilt at γ·(1 + 2ʲ·tol), j = 1..=10, and the returned `gamma` says which γ it is.
 ///
 /// # Errors
 /// Assumption violations ([`Error::NotStabilisable`], [`Error::D12RankDeficient`],
@@ -303,11 +303,28 @@ pub fn hinfsyn_plant_observed(
     let bound = prep.core.d11_bound;
     let mut trace = Vec::new();
     let observer = std::cell::RefCell::new(observer);
+    // Screen the Hamiltonians for axis eigenvalues (cheaply, no Schur vectors) while that
+    // is how tests fail: at the start and after an axis failure.
     let test = |gamma: f64, trace: &mut Vec<GammaTest>| -> Result<Option<Solution>> {
-        let (t, s) = prep.core.test(gamma, &opts.are, opts.psd_tol)?;
+        let screen = trace.last().is_none_or(|t: &GammaTest| {
+            matches!(
+                t.failure,
+                Some(Infeasibility::XImaginaryAxis { .. } | Infeasibility::YImaginaryAxis { .. })
+            )
+        });
+        let (t, s) = prep.core.test(gamma, &opts.are, opts.psd_tol, screen)?;
         (observer.borrow_mut())(&t);
         trace.push(t);
         Ok(s)
+    };
+    // The coupling margin ρ(X∞Y∞)/γ² − 1 of the last test, when it got that far: negative
+    // when feasible, positive when the coupling test failed.
+    let margin = |trace: &[GammaTest]| -> Option<f64> {
+        let t = trace.last()?;
+        match (&t.failure, t.rho_ratio) {
+            (None, Some(r)) | (Some(Infeasibility::Coupling { .. }), Some(r)) => Some(r - 1.0),
+            _ => None,
+        }
     };
     let mut lo: Option<f64> = None;
     let mut gamma = opts
@@ -315,7 +332,7 @@ pub fn hinfsyn_plant_observed(
         .unwrap_or_else(|| (2.0 * bound).max(1.0))
         .max(bound * (1.0 + opts.tol))
         .min(opts.gamma_max);
-    // Upper bound by doubling.
+    // Upper bound: grow until feasible.
     let (mut hi, mut best) = loop {
         if trace.len() >= opts.max_tests {
             return Err(Error::NoFeasibleGamma {
@@ -339,7 +356,7 @@ pub fn hinfsyn_plant_observed(
                     .expect("infeasible tests name their failure"),
             });
         }
-        gamma = (2.0 * gamma).min(opts.gamma_max);
+        gamma = (GROWTH * gamma).min(opts.gamma_max);
     };
     // If the start was feasible, walk down by halving until infeasible, or to the D11
     // bound, or to `gamma_min` (a problem whose achievable norm tends to 0, such as an
@@ -358,19 +375,51 @@ pub fn hinfsyn_plant_observed(
             None => lo = Some(g),
         }
     }
-    // Bisection.
+    // Bisection, or where the optimum is set by the coupling condition ρ(X∞Y∞) = γ² (a
+    // smooth function of γ) the Illinois variant of regula falsi on its margin, with the
+    // next test nudged by tol/4 to the side that did not move last so that the bracket
+    // closes from both ends: a handful of tests instead of twenty.
+    let mut m_hi = best_margin(&trace);
+    let mut m_lo: Option<f64> = None;
+    let mut last_side = 0i8; // +1: hi moved last, −1: lo moved last
     loop {
         let l = lo.unwrap_or(floor);
         if hi - l <= opts.tol * hi || trace.len() >= opts.max_tests {
             break;
         }
-        let mid = if l > 0.0 { (l * hi).sqrt() } else { 0.5 * hi };
+        let mid = match (lo, m_lo, m_hi) {
+            (Some(l), Some(ml), Some(mh)) if ml > 0.0 && mh < 0.0 => {
+                let root = hi - mh * (hi - l) / (mh - ml);
+                let nudge = 0.25 * opts.tol * hi;
+                let g = if last_side > 0 { root - nudge } else { root + nudge };
+                let (inner_lo, inner_hi) = (l + 0.5 * nudge, hi - 0.5 * nudge);
+                if inner_lo < inner_hi {
+                    g.clamp(inner_lo, inner_hi)
+                } else {
+                    0.5 * (l + hi)
+                }
+            }
+            _ if l > 0.0 => (l * hi).sqrt(),
+            _ => 0.5 * hi,
+        };
         match test(mid, &mut trace)? {
             Some(s) => {
                 hi = mid;
                 best = s;
+                m_hi = margin(&trace);
+                if last_side > 0 {
+                    m_lo = m_lo.map(|m| 0.5 * m); // Illinois
+                }
+                last_side = 1;
             }
-            None => lo = Some(mid),
+            None => {
+                lo = Some(mid);
+                m_lo = margin(&trace);
+                if last_side < 0 {
+                    m_hi = m_hi.map(|m| 0.5 * m);
+                }
+                last_side = -1;
+            }
         }
     }
     let bracket = (lo.or((bound > 0.0).then_some(bound)), hi);
@@ -412,11 +461,24 @@ pub fn hinfsyn_plant_observed(
     }
 }
 
+/// The coupling margin of the last feasible test in the trace.
+fn best_margin(trace: &[GammaTest]) -> Option<f64> {
+    trace
+        .iter()
+        .rev()
+        .find(|t| t.feasible)
+        .and_then(|t| t.rho_ratio.map(|r| r - 1.0))
+}
+
+/// Growth factor of the search for a feasible γ: ×8 costs 1.6 more bisection steps than
+/// doubling but a third of the upward steps (a plant with γ_opt ≈ 4e4 needed 16 doublings).
+const GROWTH: f64 = 8.0;
+
 /// Default `gamma_min`, relative to the first feasible γ.
 const GAMMA_MIN_RELATIVE: f64 = 1e-9;
 
 /// Rebuilds of a near-optimal controller that failed the norm check (see [`hinfsyn_plant`]).
-const RETRIES: u32 = 6;
+const RETRIES: u32 = 10;
 
 /// The start of the verification message for a closed-loop norm above γ.
 const NORM_ABOVE_GAMMA: &str = "‖lft(P, K)‖∞";

@@ -12,7 +12,8 @@ pub struct HinfOptions {
     /// (default 1e-10).
     pub tol: f64,
     /// An eigenvalue λ of the Hamiltonian is taken as a candidate crossing frequency Im λ
-    /// when `|Re λ| ≤ imag_tol·max(1, |λ|)` (default 1e-6). Generous on purpose: a spurious
+    /// when `|Re λ| ≤ imag_tol·max(1, |λ|) + sqrt(ε)·‖H‖_F` (default 1e-6; the second term
+    /// covers the rounding of near-double eigenvalues at a tangency). Generous on purpose: a spurious
     /// candidate costs one frequency evaluation and can only raise the lower bound to a true
     /// value of σ_max, while a missed one stops the iteration early. Eigenvalues on the axis
     /// near a coalescing pair are computed with errors far above ε (1e-8 missed the peak of
@@ -165,9 +166,14 @@ pub fn hinf_norm_with(sys: &StateSpace, opts: &HinfOptions) -> Result<HinfNorm> 
     for iter in 1..=opts.max_iter {
         let gamma = (1.0 + 2.0 * opts.tol) * gamma_lb;
         let (a11, g, q) = hamiltonian_blocks(a, b, c, d, gamma);
+        // Near a tangency the two crossing eigenvalues nearly coincide, and a double
+        // eigenvalue moves by up to sqrt(ε)·‖H‖ under rounding: that much off the axis is
+        // still a candidate (a 256-state loop with ‖H‖ ≈ 1e5 lost a peak without it).
+        let h_norm = (2.0 * a11.squared_norm_l2() + g.squared_norm_l2() + q.squared_norm_l2()).sqrt();
+        let slack = f64::EPSILON.sqrt() * h_norm;
         let mut omegas: Vec<f64> = hamiltonian_eigenvalues(&a11, &g, &q)?
             .into_iter()
-            .filter(|l| l.re.abs() <= opts.imag_tol * l.norm().max(1.0) && l.im >= 0.0)
+            .filter(|l| l.re.abs() <= opts.imag_tol * l.norm().max(1.0) + slack && l.im >= 0.0)
             .map(|l| l.im)
             .collect();
         if omegas.is_empty() {
