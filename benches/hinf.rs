@@ -40,7 +40,9 @@ fn bench(c: &mut Criterion) {
     }
     fixed.finish();
     let mut verify = c.benchmark_group("hinf_verify");
-    verify.sample_size(10).measurement_time(Duration::from_secs(4));
+    verify
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(4));
     for &n in &SIZES {
         let p = plant(n);
         let g = 1.2 * hinfsyn_plant(&p, &unverified()).unwrap().gamma;
@@ -56,7 +58,8 @@ fn bench(c: &mut Criterion) {
     }
     verify.finish();
     let mut full = c.benchmark_group("hinf_full");
-    full.sample_size(10).measurement_time(Duration::from_secs(6));
+    full.sample_size(10)
+        .measurement_time(Duration::from_secs(6));
     for &n in &SIZES {
         let p = plant(n);
         full.bench_with_input(BenchmarkId::from_parameter(n), &p, |b, p| {
@@ -65,10 +68,22 @@ fn bench(c: &mut Criterion) {
     }
     full.finish();
     let mut paper = c.benchmark_group("hinf_paper");
-    let g = hinf_toolkit::lti::tf(&[0.0095], &[1.0, 0.96, 0.0]).unwrap().to_ss().unwrap();
-    let w1 = hinf_toolkit::lti::tf(&[10.0], &[100.0, 1.0]).unwrap().to_ss().unwrap();
-    let w2 = hinf_toolkit::lti::tf(&[1e-3], &[1.0]).unwrap().to_ss().unwrap();
-    let w3 = hinf_toolkit::lti::tf(&[1.0, 550.0], &[300.0, 800.0]).unwrap().to_ss().unwrap();
+    let g = hinf_toolkit::lti::tf(&[0.0095], &[1.0, 0.96, 0.0])
+        .unwrap()
+        .to_ss()
+        .unwrap();
+    let w1 = hinf_toolkit::lti::tf(&[10.0], &[100.0, 1.0])
+        .unwrap()
+        .to_ss()
+        .unwrap();
+    let w2 = hinf_toolkit::lti::tf(&[1e-3], &[1.0])
+        .unwrap()
+        .to_ss()
+        .unwrap();
+    let w3 = hinf_toolkit::lti::tf(&[1.0, 550.0], &[300.0, 800.0])
+        .unwrap()
+        .to_ss()
+        .unwrap();
     let aug = hinf_toolkit::weights::augw_with(
         &g,
         Some(&w1),

@@ -391,7 +391,11 @@ pub fn hinfsyn_plant_observed(
             (Some(l), Some(ml), Some(mh)) if ml > 0.0 && mh < 0.0 => {
                 let root = hi - mh * (hi - l) / (mh - ml);
                 let nudge = 0.25 * opts.tol * hi;
-                let g = if last_side > 0 { root - nudge } else { root + nudge };
+                let g = if last_side > 0 {
+                    root - nudge
+                } else {
+                    root + nudge
+                };
                 let (inner_lo, inner_hi) = (l + 0.5 * nudge, hi - 0.5 * nudge);
                 if inner_lo < inner_hi {
                     g.clamp(inner_lo, inner_hi)

@@ -274,7 +274,9 @@ fn infeasible_gammas_and_bad_options_are_named() {
         gamma_start: Some(0.1 * opt),
         ..Default::default()
     };
-    assert!((hinfsyn_plant(&p, &HinfsynOptions::default()).unwrap().gamma - opt).abs() < 1e-5 * opt);
+    assert!(
+        (hinfsyn_plant(&p, &HinfsynOptions::default()).unwrap().gamma - opt).abs() < 1e-5 * opt
+    );
     assert!(matches!(fails_fast(&p, &o), Error::NoFeasibleGamma { .. }));
     // γ below the D11 bound.
     let big = GeneralizedPlant::new(

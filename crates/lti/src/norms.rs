@@ -169,7 +169,8 @@ pub fn hinf_norm_with(sys: &StateSpace, opts: &HinfOptions) -> Result<HinfNorm> 
         // Near a tangency the two crossing eigenvalues nearly coincide, and a double
         // eigenvalue moves by up to sqrt(ε)·‖H‖ under rounding: that much off the axis is
         // still a candidate (a 256-state loop with ‖H‖ ≈ 1e5 lost a peak without it).
-        let h_norm = (2.0 * a11.squared_norm_l2() + g.squared_norm_l2() + q.squared_norm_l2()).sqrt();
+        let h_norm =
+            (2.0 * a11.squared_norm_l2() + g.squared_norm_l2() + q.squared_norm_l2()).sqrt();
         let slack = f64::EPSILON.sqrt() * h_norm;
         let mut omegas: Vec<f64> = hamiltonian_eigenvalues(&a11, &g, &q)?
             .into_iter()
