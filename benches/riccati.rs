@@ -1,5 +1,5 @@
 //! Criterion benches of the matrix-equation core: real Schur decomposition, reordering of
-//! the stable eigenvalues to the top, and CARE, at n = 4, 16, 64, 128 (CARE's Hamiltonian is
+//! the stable eigenvalues to the top, and CARE, at n = 4, 8, 16, 32, 64, 128 (CARE's Hamiltonian is
 //! 2n×2n). Problems are `testkit::lqr_problem(seed, n, max(1, n/4))`, the same ones that
 //! `benches/compare/care_sb02md.py` times with SLICOT.
 
@@ -7,7 +7,7 @@ use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use hinf_toolkit::riccati::{care, schur, AreOptions};
 use std::hint::black_box;
 
-const SIZES: [usize; 4] = [4, 16, 64, 128];
+const SIZES: [usize; 6] = [4, 8, 16, 32, 64, 128];
 
 fn bench_schur(c: &mut Criterion) {
     let mut group = c.benchmark_group("schur");

@@ -50,7 +50,7 @@ def main():
     print(f"slycot {slycot.__version__}, numpy {np.__version__}, scipy {scipy.__version__}")
     slicot = {}
     print(f"{'n':>5} {'SB02MD scal=N':>15} {'SB02MD scal=G':>15} {'scipy care':>12}")
-    for n in (4, 16, 64, 128):
+    for n in (4, 8, 16, 32, 64, 128):
         a, b, q, r = rng.lqr_problem(1, n, max(1, n // 4))
         g = b @ np.linalg.solve(r, b.T)
         g = 0.5 * (g + g.T)
@@ -60,7 +60,7 @@ def main():
         slicot[n] = min(t_n, t_g)
         print(f"{n:>5} {t_n * 1e6:>12.1f} us {t_g * 1e6:>12.1f} us {t_s * 1e6:>9.1f} us")
     print(f"\n{'n':>5} {'LAPACK dgees (scipy schur)':>28}   # the schur/N bench's matrices")
-    for n in (4, 16, 64, 128):
+    for n in (4, 8, 16, 32, 64, 128):
         a = rng.Rng(n).mat(n, n)
         print(f"{n:>5} {median_time(lambda: scipy.linalg.schur(a)) * 1e6:>25.1f} us")
     if "--no-rust" in sys.argv:
