@@ -70,13 +70,24 @@ fn bench(c: &mut Criterion) {
     // SISO mixed sensitivity: G = stable_system(n − 2, 1, 1) (lightly damped modes among
     // them), W1 = 1/(s + 0.01), W2 = 0.1, W3 = (s + 1)/(0.1 s + 10); exogenous r only.
     let mut mixed = c.benchmark_group("hinf_mixsyn");
-    mixed.sample_size(10).measurement_time(Duration::from_secs(6));
+    mixed
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(6));
     for &n in &SIZES {
         let (a, b, cc, d) = testkit::stable_system(7 + n as u64, n - 2, 1, 1, false);
         let g = hinf_toolkit::lti::ss(a.as_ref(), b.as_ref(), cc.as_ref(), d.as_ref()).unwrap();
-        let w1 = hinf_toolkit::lti::tf(&[1.0], &[1.0, 0.01]).unwrap().to_ss().unwrap();
-        let w2 = hinf_toolkit::lti::tf(&[0.1], &[1.0]).unwrap().to_ss().unwrap();
-        let w3 = hinf_toolkit::lti::tf(&[1.0, 1.0], &[0.1, 10.0]).unwrap().to_ss().unwrap();
+        let w1 = hinf_toolkit::lti::tf(&[1.0], &[1.0, 0.01])
+            .unwrap()
+            .to_ss()
+            .unwrap();
+        let w2 = hinf_toolkit::lti::tf(&[0.1], &[1.0])
+            .unwrap()
+            .to_ss()
+            .unwrap();
+        let w3 = hinf_toolkit::lti::tf(&[1.0, 1.0], &[0.1, 10.0])
+            .unwrap()
+            .to_ss()
+            .unwrap();
         let aug = hinf_toolkit::weights::augw(&g, Some(&w1), Some(&w2), Some(&w3)).unwrap();
         let p = GeneralizedPlant::from_ss(&aug.plant, 1, 1).unwrap();
         mixed.bench_with_input(BenchmarkId::from_parameter(n), &p, |b, p| {

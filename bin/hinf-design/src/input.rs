@@ -31,7 +31,7 @@ pub fn read_json(path: &Path) -> Result<Value> {
     })
 }
 
-fn object<'a>(v: &'a Value, what: &str) -> Result<&'a Map<String, Value>> {
+pub(crate) fn object<'a>(v: &'a Value, what: &str) -> Result<&'a Map<String, Value>> {
     v.as_object()
         .ok_or_else(|| anyhow!("{what} must be a JSON object, got {}", kind(v)))
 }
@@ -47,7 +47,7 @@ fn kind(v: &Value) -> &'static str {
     }
 }
 
-fn only_keys(m: &Map<String, Value>, allowed: &[&str], what: &str) -> Result<()> {
+pub(crate) fn only_keys(m: &Map<String, Value>, allowed: &[&str], what: &str) -> Result<()> {
     for k in m.keys() {
         if !allowed.contains(&k.as_str()) {
             bail!(

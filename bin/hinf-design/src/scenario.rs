@@ -16,22 +16,7 @@ use guidance::{AltitudeMode, DepthMode, Disturbance, Mode, Pid, Scenario, Seabed
 use serde_json::{json, Map, Value};
 use std::path::Path;
 
-fn obj<'a>(v: &'a Value, what: &str) -> Result<&'a Map<String, Value>> {
-    v.as_object()
-        .ok_or_else(|| anyhow!("{what} must be a JSON object"))
-}
-
-fn keys(m: &Map<String, Value>, allowed: &[&str], what: &str) -> Result<()> {
-    for k in m.keys() {
-        if !allowed.contains(&k.as_str()) {
-            bail!(
-                "{what}: unknown key \"{k}\" (allowed here: {})",
-                allowed.join(", ")
-            );
-        }
-    }
-    Ok(())
-}
+use input::{object as obj, only_keys as keys};
 
 fn num(m: &Map<String, Value>, k: &str, default: f64, what: &str) -> Result<f64> {
     match m.get(k) {

@@ -3,15 +3,8 @@
 
 use guidance::*;
 
-fn paper_k() -> lti::StateSpace {
-    lti::tf(
-        &[1078.17, 3911.77, 2765.90, 4.03088],
-        &[1.0, 7.72212, 24.5783, 30.7526, 0.305075],
-    )
-    .unwrap()
-    .to_ss()
-    .unwrap()
-}
+mod common;
+use common::paper_k;
 
 fn fly(mode: Mode, seabed: &[(f64, f64)], speed: f64, noise: sensors::Noise) -> Metrics {
     let length = seabed.last().unwrap().0 + 10.0;

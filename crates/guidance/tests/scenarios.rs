@@ -2,16 +2,8 @@
 
 use guidance::*;
 
-/// The paper's K(s) (SLICOT SB10FD coefficients of the synthesis issue).
-pub fn paper_k() -> lti::StateSpace {
-    lti::tf(
-        &[1078.17, 3911.77, 2765.90, 4.03088],
-        &[1.0, 7.72212, 24.5783, 30.7526, 0.305075],
-    )
-    .unwrap()
-    .to_ss()
-    .unwrap()
-}
+mod common;
+use common::paper_k;
 
 fn scenario(mode: Mode, seabed: &[(f64, f64)], duration: f64, lookahead: bool) -> Scenario {
     Scenario {

@@ -4,15 +4,12 @@
 //! below z_max.
 
 use guidance::*;
+
+mod common;
+use common::paper_k;
 #[test]
 fn random_hard_seabeds_are_flown_safely() {
-    let k = lti::tf(
-        &[1078.17, 3911.77, 2765.90, 4.03088],
-        &[1.0, 7.72212, 24.5783, 30.7526, 0.305075],
-    )
-    .unwrap()
-    .to_ss()
-    .unwrap();
+    let k = paper_k();
     let mut rng = sensors::Rng::new(12345);
     let mut fails = 0;
     // 150 seeded random seabeds; a 400-case run of the same generator (BENCHMARKS-style

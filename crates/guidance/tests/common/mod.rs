@@ -1,0 +1,12 @@
+//! Shared by the guidance tests.
+
+/// The paper's K(s) (the SLICOT SB10FD coefficients quoted in the synthesis issue).
+pub fn paper_k() -> lti::StateSpace {
+    lti::tf(
+        &[1078.17, 3911.77, 2765.90, 4.03088],
+        &[1.0, 7.72212, 24.5783, 30.7526, 0.305075],
+    )
+    .unwrap()
+    .to_ss()
+    .unwrap()
+}
