@@ -317,12 +317,15 @@ pub fn hinfsyn_plant_observed(
         trace.push(t);
         Ok(s)
     };
-    // The coupling margin ρ(X∞Y∞)/γ² − 1 of the last test, when it got that far: negative
-    // when feasible, positive when the coupling test failed.
+    // The coupling margin sqrt(ρ(X∞Y∞)) − γ of the last test, when it got that far:
+    // negative when feasible, positive when the coupling test failed. ρ(X∞Y∞) varies slowly
+    // with γ near an optimum the coupling sets, so the margin is nearly linear (slope −1).
     let margin = |trace: &[GammaTest]| -> Option<f64> {
         let t = trace.last()?;
         match (&t.failure, t.rho_ratio) {
-            (None, Some(r)) | (Some(Infeasibility::Coupling { .. }), Some(r)) => Some(r - 1.0),
+            (None, Some(r)) | (Some(Infeasibility::Coupling { .. }), Some(r)) => {
+                Some(t.gamma * (r.sqrt() - 1.0))
+            }
             _ => None,
         }
     };
@@ -380,6 +383,7 @@ pub fn hinfsyn_plant_observed(
     // next test nudged by tol/4 to the side that did not move last so that the bracket
     // closes from both ends: a handful of tests instead of twenty.
     let mut m_hi = best_margin(&trace);
+    let mut predicted = false;
     let mut m_lo: Option<f64> = None;
     let mut last_side = 0i8; // +1: hi moved last, −1: lo moved last
     loop {
@@ -388,6 +392,13 @@ pub fn hinfsyn_plant_observed(
             break;
         }
         let mid = match (lo, m_lo, m_hi) {
+            // X∞ and Y∞ do not increase with γ, so sqrt(ρ) at a feasible γ is at most the
+            // optimum: with no coupling margin below yet, test there (just under it), which
+            // lands close above or below the optimum rather than halfway.
+            (_, None, Some(mh)) if !predicted && mh < 0.0 && hi + mh > l * (1.0 + opts.tol) => {
+                predicted = true;
+                (hi + mh) * (1.0 - 0.25 * opts.tol)
+            }
             (Some(l), Some(ml), Some(mh)) if ml > 0.0 && mh < 0.0 => {
                 let root = hi - mh * (hi - l) / (mh - ml);
                 let nudge = 0.25 * opts.tol * hi;
@@ -411,6 +422,7 @@ pub fn hinfsyn_plant_observed(
                 hi = mid;
                 best = s;
                 m_hi = margin(&trace);
+                predicted = false;
                 if last_side > 0 {
                     m_lo = m_lo.map(|m| 0.5 * m); // Illinois
                 }
@@ -471,7 +483,7 @@ fn best_margin(trace: &[GammaTest]) -> Option<f64> {
         .iter()
         .rev()
         .find(|t| t.feasible)
-        .and_then(|t| t.rho_ratio.map(|r| r - 1.0))
+        .and_then(|t| t.rho_ratio.map(|r| t.gamma * (r.sqrt() - 1.0)))
 }
 
 /// Growth factor of the search for a feasible γ: ×8 costs 1.6 more bisection steps than
