@@ -66,8 +66,18 @@ fn number(v: &Value, what: &str) -> Result<f64> {
     if !x.is_finite() {
         bail!("{what} must be finite, got {x}");
     }
+    if x.abs() > MAX_MAGNITUDE {
+        bail!(
+            "{what} = {x:e} is too large: entries above {MAX_MAGNITUDE:e} overflow the \
+             Riccati equations (their products are squared); rescale the model's units"
+        );
+    }
     Ok(x)
 }
+
+/// The largest magnitude accepted in a model: the H∞ Hamiltonians multiply entries
+/// pairwise, so 1e150 keeps every product finite.
+const MAX_MAGNITUDE: f64 = 1e150;
 
 fn numbers(v: &Value, what: &str) -> Result<Vec<f64>> {
     let a = v

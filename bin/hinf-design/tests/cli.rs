@@ -217,6 +217,8 @@ fn bad_inputs_and_unsolvable_problems_exit_cleanly() {
         ("makeweight unknown key", None, Some("{\"W1\": {\"makeweight\": {\"dc\": 100, \"crossover\": 1, \"hf\": 0.1, \"x\": 1}}}"), vec![], 2, "unknown key \"x\""),
         ("bad zpk", Some("{\"zeros\": [[1, 2]], \"poles\": [[-1, 0], [-2, 0]], \"gain\": 1}"), None, vec![], 2, "conjugate"),
         ("negative gamma", None, None, vec!["--gamma", "-1"], 2, "--gamma"),
+        ("underflowing gamma", None, None, vec!["--gamma", "1e-300"], 2, "γ² must be a normal number"),
+        ("overflowing entries", Some("{\"A\": [[1e300]], \"B\": [[1]], \"C\": [[1]], \"D\": [[0]]}"), None, vec![], 2, "too large"),
         ("NaN gamma", None, None, vec!["--gamma", "NaN"], 2, "--gamma"),
         ("tol out of range", None, None, vec!["--tol", "2"], 2, "--tol"),
         ("gamma-max zero", None, None, vec!["--gamma-max", "0"], 2, "--gamma-max"),

@@ -90,17 +90,19 @@ fn check_options(o: &HinfsynOptions) -> Result<()> {
     if !(o.tol > 0.0 && o.tol < 1.0) {
         return bad("tol", format!("must lie in (0, 1), got {}", o.tol));
     }
-    if !(o.gamma_max.is_finite() && o.gamma_max > 0.0) {
+    // γ² must stay a normal number for the Riccati data to be finite.
+    let normal = |g: f64| g.is_finite() && (1e-150..=1e150).contains(&g);
+    if !normal(o.gamma_max) {
         return bad(
             "gamma_max",
-            format!("must be positive and finite, got {}", o.gamma_max),
+            format!("must lie in [1e-150, 1e150], got {:e}", o.gamma_max),
         );
     }
     if let Some(g) = o.gamma_start {
-        if !(g.is_finite() && g > 0.0) {
+        if !normal(g) {
             return bad(
                 "gamma_start",
-                format!("must be positive and finite, got {g}"),
+                format!("must lie in [1e-150, 1e150], got {g:e}"),
             );
         }
     }
@@ -236,10 +238,12 @@ pub fn hinfsyn_plant_at(
     gamma: f64,
     opts: &HinfsynOptions,
 ) -> Result<HinfSynthesis> {
-    if !(gamma.is_finite() && gamma > 0.0) {
+    if !(gamma.is_finite() && (1e-150..=1e150).contains(&gamma)) {
         return Err(Error::InvalidOption {
             name: "gamma",
-            reason: format!("must be positive and finite, got {gamma}"),
+            reason: format!(
+                "must lie in [1e-150, 1e150] (γ² must be a normal number), got {gamma:e}"
+            ),
         });
     }
     let prep = prepare(p, opts)?;
