@@ -193,6 +193,8 @@ fn bad_scenarios_exit_2_with_the_field_named() {
         ("{\"seabed\": [[0, -5]], \"lookahead\": 1}", "lookahead"),
         ("{\"seabed\": [[0, -5]], \"thrust_limit\": -3}", "thrust_limit"),
         ("{\"seabed\": [[0, -5]],}", "line 1"),
+        ("{\"seabed\": [[0, 5]]}", "below the seabed"),
+        ("{\"seabed\": [[0, -5]], \"altimeters\": {\"range_down\": -1}}", "range_down"),
     ];
     for (i, (text, fragment)) in cases.iter().enumerate() {
         let p = scratch(&format!("bad{i}.json"));

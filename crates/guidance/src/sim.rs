@@ -170,6 +170,29 @@ fn check(s: &Scenario) -> Result<()> {
     if !(s.start.0.is_finite() && s.start.1.is_finite()) {
         return bad("start", "must be finite".into());
     }
+    let zb = s.seabed.height(s.start.0);
+    if s.start.1 <= zb {
+        return bad(
+            "start",
+            format!(
+                "the vehicle would start at or below the seabed (z = {} ≤ z_b = {zb})",
+                s.start.1
+            ),
+        );
+    }
+    let a = &s.altimeters;
+    for (name, r) in [
+        ("range_down", a.range_down),
+        ("range_slant", a.range_slant),
+        ("range_forward", a.range_forward),
+    ] {
+        if !(r.is_finite() && r > 0.0) {
+            return bad(
+                "altimeters",
+                format!("{name} must be positive and finite, got {r}"),
+            );
+        }
+    }
     if s.controller.ninputs() != 1 || s.controller.noutputs() != 1 {
         return bad(
             "controller",
