@@ -32,7 +32,7 @@ pub fn load(
     nmeas: Option<usize>,
     ncon: Option<usize>,
     exogenous: Exogenous,
-) -> Result<(Problem, usize, usize)> {
+) -> Result<Problem> {
     if let Some(path) = generalized {
         let file = path.display().to_string();
         let p = input::generalized(&input::read_json(path)?, &file)?;
@@ -47,7 +47,7 @@ pub fn load(
                 p.m2()
             );
         }
-        return Ok((Problem::Generalized { p: Box::new(p) }, nmeas, ncon));
+        return Ok(Problem::Generalized { p: Box::new(p) });
     }
     let plant =
         plant.context("give --plant G.json and --weights W.json, or --generalized P.json")?;
@@ -57,16 +57,11 @@ pub fn load(
         &input::read_json(weights_path)?,
         &weights_path.display().to_string(),
     )?;
-    let (ny, nu) = (g.noutputs(), g.ninputs());
-    Ok((
-        Problem::Mixed {
-            g,
-            w: Box::new(w),
-            exogenous,
-        },
-        ny,
-        nu,
-    ))
+    Ok(Problem::Mixed {
+        g,
+        w: Box::new(w),
+        exogenous,
+    })
 }
 
 /// A finished design and what the summary, JSON and report need.
@@ -87,8 +82,6 @@ pub struct Settings {
 /// Runs the synthesis; `observer` sees each γ-test as it is made.
 pub fn synthesise(
     problem: Problem,
-    nmeas: usize,
-    ncon: usize,
     s: &Settings,
     observer: &mut dyn FnMut(&GammaTest),
 ) -> std::result::Result<Design, hinf::Error> {
@@ -110,7 +103,6 @@ pub fn synthesise(
         }
         Problem::Generalized { p } => ((**p).clone(), None),
     };
-    let _ = (nmeas, ncon);
     let start = Instant::now();
     let syn = match s.gamma {
         Some(gamma) => {
@@ -149,7 +141,7 @@ pub struct LoopInfo {
     pub margins: lti::Margins,
 }
 
-pub fn loop_info(d: &Design) -> Result<Option<LoopInfo>> {
+fn loop_info(d: &Design) -> Result<Option<LoopInfo>> {
     let Problem::Mixed { g, .. } = &d.problem else {
         return Ok(None);
     };
@@ -164,8 +156,27 @@ pub fn loop_info(d: &Design) -> Result<Option<LoopInfo>> {
 /// A SISO transfer function (monic denominator) and its zero-pole-gain form.
 pub type SisoForms = (Vec<f64>, Vec<f64>, lti::Zpk);
 
+/// What the summary, the JSON and the report derive from a design, computed once.
+pub struct Analysis {
+    /// L = G·K and its margins (mixed sensitivity with a SISO loop).
+    pub loop_info: Option<LoopInfo>,
+    /// K as a monic transfer function and in zero-pole-gain form (SISO K).
+    pub forms: Option<SisoForms>,
+    /// The closed-loop poles.
+    pub poles: Vec<c64>,
+}
+
+/// Derives the [`Analysis`] of a design.
+pub fn analyse(d: &Design) -> Result<Analysis> {
+    Ok(Analysis {
+        loop_info: loop_info(d)?,
+        forms: controller_tf(&d.syn.k)?,
+        poles: lti::poles(&d.syn.closed_loop)?,
+    })
+}
+
 /// The controller's transfer function (monic denominator) and zero-pole-gain form, SISO.
-pub fn controller_tf(k: &StateSpace) -> Result<Option<SisoForms>> {
+fn controller_tf(k: &StateSpace) -> Result<Option<SisoForms>> {
     if k.ninputs() != 1 || k.noutputs() != 1 {
         return Ok(None);
     }
@@ -189,13 +200,12 @@ fn trace_row(t: &GammaTest) -> Value {
 }
 
 /// The result JSON of the CLI contract.
-pub fn result_json(d: &Design) -> Result<Value> {
+pub fn result_json(d: &Design, an: &Analysis) -> Result<Value> {
     let syn = &d.syn;
     let (a, b, c, dd) = (syn.k.a(), syn.k.b(), syn.k.c(), syn.k.d());
-    let poles = lti::poles(&syn.closed_loop)?;
+    let poles = &an.poles;
     let stable = poles.iter().all(|p| p.re < 0.0);
-    let tf = controller_tf(&syn.k)?;
-    let margins = loop_info(d)?.map(|li| {
+    let margins = an.loop_info.as_ref().map(|li| {
         json!({
             "gain_margin": li.margins.gain_margin.map(finite),
             "gain_margin_db": li.margins.gain_margin_db().map(finite),
@@ -215,14 +225,14 @@ pub fn result_json(d: &Design) -> Result<Value> {
         "closed_loop": {
             "hinf_norm": syn.closed_loop_norm,
             "stable": stable,
-            "poles": cpx(&poles),
+            "poles": cpx(poles),
         },
         "iterations": syn.trace.iter().map(trace_row).collect::<Vec<_>>(),
         "timing": {"synthesis_seconds": d.seconds},
         "assumptions": syn.assumptions.checked,
         "margins": margins,
     });
-    if let Some((num, den, zpk)) = tf {
+    if let Some((num, den, zpk)) = &an.forms {
         out["tf"] = json!({"num": num, "den": den});
         out["zpk"] = json!({"zeros": cpx(&zpk.zeros), "poles": cpx(&zpk.poles), "gain": zpk.gain});
     }
@@ -280,7 +290,7 @@ fn cpx_text(z: &c64) -> String {
 }
 
 /// The human summary.
-pub fn summary(d: &Design) -> Result<String> {
+pub fn summary(d: &Design, an: &Analysis) -> Result<String> {
     use std::fmt::Write;
     let syn = &d.syn;
     let mut s = String::new();
@@ -309,8 +319,8 @@ pub fn summary(d: &Design) -> Result<String> {
         syn.k.ninputs(),
         syn.k.noutputs()
     )?;
-    if let Some((num, den, zpk)) = controller_tf(&syn.k)? {
-        writeln!(s, "  K(s) = ({}) / ({})", poly_text(&num), poly_text(&den))?;
+    if let Some((num, den, zpk)) = &an.forms {
+        writeln!(s, "  K(s) = ({}) / ({})", poly_text(num), poly_text(den))?;
         writeln!(
             s,
             "  zeros: [{}]",
@@ -331,7 +341,7 @@ pub fn summary(d: &Design) -> Result<String> {
         )?;
         writeln!(s, "  gain:  {:.6}", zpk.gain)?;
     }
-    let poles = lti::poles(&syn.closed_loop)?;
+    let poles = &an.poles;
     let stable = poles.iter().all(|p| p.re < 0.0);
     writeln!(s, "closed loop lft(P, K)")?;
     writeln!(s, "  stable: {}", if stable { "yes" } else { "NO" })?;
@@ -343,7 +353,7 @@ pub fn summary(d: &Design) -> Result<String> {
         "  poles: [{}]",
         poles.iter().map(cpx_text).collect::<Vec<_>>().join(", ")
     )?;
-    if let Some(li) = loop_info(d)? {
+    if let Some(li) = &an.loop_info {
         writeln!(s, "loop L = G·K")?;
         let m = &li.margins;
         match (m.gain_margin, m.gain_margin_db(), m.phase_crossover) {

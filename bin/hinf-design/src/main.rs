@@ -223,7 +223,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
         Exo::R => weights::Exogenous::Reference,
         Exo::Rdn => weights::Exogenous::ReferenceDisturbanceNoise,
     };
-    let (problem, nmeas, ncon) = design::load(
+    let problem = design::load(
         cli.plant.as_ref(),
         cli.weights.as_ref(),
         cli.generalized.as_ref(),
@@ -255,16 +255,17 @@ fn run(cli: Cli) -> Result<(), Failure> {
             println!("{line}");
         }
     };
-    let d = design::synthesise(problem, nmeas, ncon, &settings, &mut observer).map_err(classify)?;
-    let result = design::result_json(&d).map_err(Failure::NoSolution)?;
+    let d = design::synthesise(problem, &settings, &mut observer).map_err(classify)?;
+    let analysis = design::analyse(&d).map_err(Failure::NoSolution)?;
+    let result = design::result_json(&d, &analysis).map_err(Failure::NoSolution)?;
     let text = serde_json::to_string_pretty(&result).context("serialising the result")?;
-    let summary = design::summary(&d).map_err(Failure::NoSolution)?;
+    let summary = design::summary(&d, &analysis).map_err(Failure::NoSolution)?;
     if let Some(path) = &cli.out {
         std::fs::write(path, format!("{text}\n"))
             .with_context(|| format!("cannot write {}", path.display()))?;
     }
     if let Some(dir) = &cli.report {
-        report::write(dir, &d, &summary).map_err(Failure::BadInput)?;
+        report::write(dir, &d, &analysis, &summary).map_err(Failure::BadInput)?;
     }
     let mut stdout = std::io::stdout().lock();
     let out = if cli.json {

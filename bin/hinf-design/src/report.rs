@@ -2,7 +2,7 @@
 //! 1/|W2|, 1/|W3|), `bode.svg` (L = G·K with its margins), `step.svg` (closed-loop step of
 //! y and u) and `index.html` with the summary. SVG by plotters; no network needed to view.
 
-use crate::design::{loop_info, Design, Problem};
+use crate::design::{Analysis, Design, Problem};
 use anyhow::{anyhow, Context, Result};
 use faer::Mat;
 use lti::StateSpace;
@@ -187,7 +187,7 @@ fn svg(
 }
 
 /// Writes the report into `dir` (created if needed); returns the files written.
-pub fn write(dir: &Path, d: &Design, summary: &str) -> Result<Vec<String>> {
+pub fn write(dir: &Path, d: &Design, an: &Analysis, summary: &str) -> Result<Vec<String>> {
     std::fs::create_dir_all(dir)
         .with_context(|| format!("cannot create the report directory {}", dir.display()))?;
     let mut files = Vec::new();
@@ -250,7 +250,7 @@ pub fn write(dir: &Path, d: &Design, summary: &str) -> Result<Vec<String>> {
                 "sigma.svg",
                 "σ(S), σ(KS), σ(T) under the inverse weights 1/|W1|, 1/|W2|, 1/|W3|.",
             ));
-            if let Some(li) = loop_info(d)? {
+            if let Some(li) = &an.loop_info {
                 let bode = lti::bode(&li.l, 0, 0, &wgrid)?;
                 let mag: Vec<(f64, f64)> = bode
                     .omega
@@ -414,24 +414,30 @@ pub fn write(dir: &Path, d: &Design, summary: &str) -> Result<Vec<String>> {
             figures.push(("sigma.svg", "σ_max of the closed loop against γ (a generalized plant has no loop to draw a Bode diagram or step of)."));
         }
     }
-    let mut html = String::from(
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>hinf-design report</title>\n\
-         <style>body{font-family:sans-serif;max-width:980px;margin:2em auto;color:#222}pre{background:#f4f4f4;padding:1em;overflow-x:auto}figure{margin:1.5em 0}img{max-width:100%;border:1px solid #ddd}</style>\n\
-         </head><body>\n<h1>hinf-design report</h1>\n<h2>Summary</h2>\n<pre>",
+    write_index(dir, "hinf-design report", summary, &figures)?;
+    files.push("index.html".to_string());
+    Ok(files)
+}
+
+/// `index.html`: the title, the summary as preformatted text, and the figures with their
+/// captions (self-contained: no network needed).
+fn write_index(dir: &Path, title: &str, summary: &str, figures: &[(&str, &str)]) -> Result<()> {
+    let mut html = format!(
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{title}</title>\n\
+         <style>body{{font-family:sans-serif;max-width:1040px;margin:2em auto;color:#222}}pre{{background:#f4f4f4;padding:1em;overflow-x:auto}}figure{{margin:1.5em 0}}img{{max-width:100%;border:1px solid #ddd}}</style>\n\
+         </head><body>\n<h1>{title}</h1>\n<h2>Summary</h2>\n<pre>"
     );
     html.push_str(&escape(summary));
     html.push_str("</pre>\n");
-    for (file, caption) in &figures {
+    for (file, caption) in figures {
         html.push_str(&format!(
             "<figure><img src=\"{file}\" alt=\"{file}\"><figcaption>{}</figcaption></figure>\n",
             escape(caption)
         ));
     }
     html.push_str("</body></html>\n");
-    std::fs::write(dir.join("index.html"), html)
-        .with_context(|| format!("cannot write {}", dir.join("index.html").display()))?;
-    files.push("index.html".to_string());
-    Ok(files)
+    let path = dir.join("index.html");
+    std::fs::write(&path, html).with_context(|| format!("cannot write {}", path.display()))
 }
 
 fn escape(s: &str) -> String {
@@ -506,16 +512,15 @@ pub fn write_simulation(dir: &Path, r: &guidance::SimResult, summary: &str) -> R
             (-1e9, 1e9),
         )
     })?;
-    let mut html = String::from(
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>hinf-design simulation</title>\n\
-         <style>body{font-family:sans-serif;max-width:1040px;margin:2em auto;color:#222}pre{background:#f4f4f4;padding:1em}img{max-width:100%;border:1px solid #ddd}</style>\n\
-         </head><body>\n<h1>hinf-design simulation</h1>\n<pre>",
-    );
-    html.push_str(&escape(summary));
-    html.push_str("</pre>\n<figure><img src=\"trajectory.svg\" alt=\"trajectory\"><figcaption>Seabed (black dashed), depth (red), altitude (blue dashed) and the reference (grey) against x.</figcaption></figure>\n");
-    html.push_str("<figure><img src=\"thrust.svg\" alt=\"thrust\"><figcaption>Thrust against time.</figcaption></figure>\n</body></html>\n");
-    std::fs::write(dir.join("index.html"), html)
-        .with_context(|| format!("cannot write {}", dir.join("index.html").display()))?;
+    write_index(
+        dir,
+        "hinf-design simulation",
+        summary,
+        &[
+            ("trajectory.svg", "Seabed (black dashed), depth (red), altitude (blue dashed) and the reference (grey) against x."),
+            ("thrust.svg", "Thrust against time."),
+        ],
+    )?;
     Ok(vec![
         "trajectory.svg".into(),
         "thrust.svg".into(),

@@ -112,10 +112,6 @@ pub struct Law {
     ls: Median3,
     lf: Median3,
     last_h: Option<f64>,
-    /// The last effective altitude used (m), for the record.
-    pub h_used: f64,
-    /// The last total force.
-    pub force: f64,
     floor: f64,
     floor_echo: f64,
     lf_range: Option<f64>,
@@ -136,8 +132,6 @@ impl Law {
             ls: Median3::default(),
             lf: Median3::default(),
             last_h: None,
-            h_used: f64::INFINITY,
-            force: 0.0,
             floor: f64::NEG_INFINITY,
             floor_echo: f64::NEG_INFINITY,
             lf_range: None,
@@ -200,10 +194,11 @@ impl Law {
         };
         let g = &self.guards;
         // In altitude mode without any altitude, attraction has nothing to act on.
-        let h_for_force = if h.is_finite() { h } else { 1e6 };
+        let no_altitude = !h.is_finite();
+        let h_for_force = if no_altitude { 1e6 } else { h };
         let total = |z: f64, h: f64| -> f64 {
             let f = match &self.mode {
-                Mode::Altitude(_) if !h_for_force.is_finite() || h >= 1e6 => 0.0,
+                Mode::Altitude(_) if no_altitude => 0.0,
                 m => m.force(z, h, g.rho_min),
             };
             f - crate::fields::repulsive(-z, g.surface_gain, g.surface_range, g.rho_min)
@@ -218,8 +213,6 @@ impl Law {
             (total(z + dz, h_for_force + dz) - total(z - dz, h_for_force - dz)) / (2.0 * dz);
         let k = self.mode.command_gain();
         let k_eff = k / (k.abs() * slope.abs() * g.min_time_constant).max(1.0);
-        self.force = f;
-        self.h_used = h;
         let mut rate = k_eff * f;
         if self.lookahead {
             if let Some(d) = self.lf_range {

@@ -148,10 +148,10 @@ fn certainly_on_axis(a: &Mat<f64>, g: &Mat<f64>, q: &Mat<f64>) -> Result<Option<
         return Ok(None);
     }
     let spec = riccati::hamiltonian_eigenvalues(a.as_ref(), (-g).as_ref(), (-q).as_ref())?;
-    let ev = &spec.eigenvalues;
-    if ev.iter().any(|l| l.norm_sqr() * 1e-7 <= spec.squared_error) {
+    if !spec.resolved_to(1e-7) {
         return Ok(None);
     }
+    let ev = &spec.eigenvalues;
     let scale = ev.iter().fold(0.0f64, |m, l| m.max(l.norm())).max(1.0);
     for (i, l) in ev.iter().enumerate() {
         if l.re != 0.0 || l.im <= 0.0 {

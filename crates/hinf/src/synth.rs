@@ -321,18 +321,7 @@ pub fn hinfsyn_plant_observed(
         trace.push(t);
         Ok(s)
     };
-    // The coupling margin sqrt(ρ(X∞Y∞)) − γ of the last test, when it got that far:
-    // negative when feasible, positive when the coupling test failed. ρ(X∞Y∞) varies slowly
-    // with γ near an optimum the coupling sets, so the margin is nearly linear (slope −1).
-    let margin = |trace: &[GammaTest]| -> Option<f64> {
-        let t = trace.last()?;
-        match (&t.failure, t.rho_ratio) {
-            (None, Some(r)) | (Some(Infeasibility::Coupling { .. }), Some(r)) => {
-                Some(t.gamma * (r.sqrt() - 1.0))
-            }
-            _ => None,
-        }
-    };
+    let margin = |trace: &[GammaTest]| trace.last().and_then(coupling_margin);
     let mut lo: Option<f64> = None;
     let mut gamma = opts
         .gamma_start
@@ -481,13 +470,25 @@ pub fn hinfsyn_plant_observed(
     }
 }
 
+/// The coupling margin sqrt(ρ(X∞Y∞)) − γ of a test that got that far: negative when
+/// feasible, positive when the coupling test failed. ρ(X∞Y∞) varies slowly with γ near an
+/// optimum the coupling sets, so the margin is nearly linear there (slope −1).
+fn coupling_margin(t: &GammaTest) -> Option<f64> {
+    match (&t.failure, t.rho_ratio) {
+        (None, Some(r)) | (Some(Infeasibility::Coupling { .. }), Some(r)) => {
+            Some(t.gamma * (r.sqrt() - 1.0))
+        }
+        _ => None,
+    }
+}
+
 /// The coupling margin of the last feasible test in the trace.
 fn best_margin(trace: &[GammaTest]) -> Option<f64> {
     trace
         .iter()
         .rev()
         .find(|t| t.feasible)
-        .and_then(|t| t.rho_ratio.map(|r| t.gamma * (r.sqrt() - 1.0)))
+        .and_then(coupling_margin)
 }
 
 /// Growth factor of the search for a feasible γ: ×8 costs 1.6 more bisection steps than

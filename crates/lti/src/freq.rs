@@ -12,9 +12,10 @@ use faer::{c64, Mat};
 /// A model prepared for repeated frequency-response evaluation.
 #[derive(Clone, Debug)]
 pub struct FreqEvaluator {
-    h: Mat<f64>,
-    /// H by rows (row-major), for the elimination's contiguous row operations.
+    /// The Hessenberg form H of A, by rows (row-major), for the elimination's contiguous
+    /// row operations.
     h_rows: Vec<f64>,
+    n: usize,
     qb: Mat<f64>,
     cq: Mat<f64>,
     d: Mat<f64>,
@@ -30,16 +31,16 @@ impl FreqEvaluator {
         let n = hq.h.nrows();
         Ok(Self {
             h_rows: (0..n * n).map(|k| hq.h[(k / n, k % n)]).collect(),
+            n,
             qb: hq.q.transpose() * sys.b(),
             cq: sys.c() * &hq.q,
-            h: hq.h,
             d: sys.d().clone(),
         })
     }
 
     /// The upper Hessenberg form H of A (A = Q·H·Qᵀ): its eigenvalues are the poles.
-    pub(crate) fn hessenberg(&self) -> &Mat<f64> {
-        &self.h
+    pub(crate) fn hessenberg(&self) -> faer::MatRef<'_, f64> {
+        faer::MatRef::from_row_major_slice(&self.h_rows, self.n, self.n)
     }
 
     /// `G(jω)` (p×m).
@@ -62,7 +63,7 @@ impl FreqEvaluator {
                 reason: format!("must be finite, got {s}"),
             });
         }
-        let n = self.h.nrows();
+        let n = self.n;
         let (m, p) = (self.qb.ncols(), self.cq.nrows());
         // M = sI − H (upper Hessenberg) stored by rows, so that the row operations of the
         // elimination and the dot products of the back substitution run over contiguous

@@ -86,7 +86,7 @@ pub fn hinf_norm_with(sys: &StateSpace, opts: &HinfOptions) -> Result<HinfNorm> 
     // One Hessenberg reduction serves the poles (QR iteration on H without vectors) and
     // every frequency evaluation.
     let ev = FreqEvaluator::new(sys)?;
-    let poles = riccati::hessenberg_eigenvalues(ev.hessenberg().as_ref())?;
+    let poles = riccati::hessenberg_eigenvalues(ev.hessenberg())?;
     if let Some(p) = poles
         .iter()
         .copied()
@@ -364,11 +364,7 @@ fn hamiltonian_blocks(
 /// unstructured QR iteration, whose error is ε‖H‖ for every eigenvalue.
 fn hamiltonian_eigenvalues(a11: &Mat<f64>, g: &Mat<f64>, q: &Mat<f64>) -> Result<Vec<c64>> {
     let spec = riccati::hamiltonian_eigenvalues(a11.as_ref(), g.as_ref(), q.as_ref())?;
-    if spec
-        .eigenvalues
-        .iter()
-        .all(|l| l.norm_sqr() * 1e-7 > spec.squared_error)
-    {
+    if spec.resolved_to(1e-7) {
         return Ok(spec.eigenvalues);
     }
     let n = a11.nrows();

@@ -35,6 +35,17 @@ pub struct HamiltonianEigenvalues {
     pub squared_error: f64,
 }
 
+impl HamiltonianEigenvalues {
+    /// Whether every eigenvalue λ is resolved to relative accuracy `rel`, i.e.
+    /// `squared_error < rel·|λ|²`. Where not, small eigenvalues should come from the
+    /// unstructured QR iteration instead (error ε‖H‖ for every eigenvalue).
+    pub fn resolved_to(&self, rel: f64) -> bool {
+        self.eigenvalues
+            .iter()
+            .all(|l| l.norm_sqr() * rel > self.squared_error)
+    }
+}
+
 /// The eigenvalues of `H = [A, G; Q, −Aᵀ]` (G, Q symmetric n×n) by Van Loan's
 /// square-reduced method; see the module documentation for the method and its accuracy.
 ///
