@@ -127,6 +127,21 @@ fn bench(c: &mut Criterion) {
     paper.bench_function("full_verified", |b| {
         b.iter(|| hinfsyn_plant(black_box(&p), &HinfsynOptions::default()).unwrap())
     });
+    // Failure paths must be quick too: no feasible γ below gamma_max, and the r-only
+    // augmentation whose integrator w cannot reach.
+    let capped = HinfsynOptions {
+        gamma_max: 0.5,
+        gamma_start: Some(0.1),
+        ..Default::default()
+    };
+    paper.bench_function("error_no_feasible_gamma", |b| {
+        b.iter(|| hinfsyn_plant(black_box(&p), &capped).unwrap_err())
+    });
+    let r_only = hinf_toolkit::weights::augw(&g, Some(&w1), Some(&w2), Some(&w3)).unwrap();
+    let pr = GeneralizedPlant::from_ss(&r_only.plant, 1, 1).unwrap();
+    paper.bench_function("error_integrator_unreachable", |b| {
+        b.iter(|| hinfsyn_plant(black_box(&pr), &HinfsynOptions::default()).unwrap_err())
+    });
     paper.finish();
 }
 

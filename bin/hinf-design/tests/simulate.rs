@@ -83,7 +83,8 @@ fn the_papers_scenarios_behave_as_described() {
     // Altitude case 2 never below z_max = −10 m.
     let m = metrics(&scenario("altitude_case2.json"), &[]);
     assert!(m["deepest_z"].as_f64().unwrap() > -10.0);
-    // The tank trial without repulsion passes 0.7 m above the desk; with it, higher.
+    // The paper's §4.3: without repulsion the AUV passed 0.7 m above the desk (the
+    // scenario's desk height reproduces that geometry); with repulsion, higher.
     let without = metrics(&scenario("tank_depth_no_repulsion.json"), &[]);
     let with = metrics(&scenario("tank_depth_repulsion.json"), &[]);
     let (a, b) = (

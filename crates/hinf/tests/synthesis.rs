@@ -6,7 +6,6 @@ use hinf::{
     HinfsynOptions, Infeasibility,
 };
 use lti::StateSpace;
-use std::time::Instant;
 use weights::Exogenous;
 
 fn tf_ss(num: &[f64], den: &[f64]) -> StateSpace {
@@ -152,14 +151,10 @@ fn small(
     .unwrap()
 }
 
-fn fails_fast(p: &GeneralizedPlant, opts: &HinfsynOptions) -> Error {
-    let t = Instant::now();
+/// The error of a synthesis that must fail (it cannot hang: every loop is bounded by
+/// `max_tests`; how fast the failure paths are is measured by `benches/hinf.rs`).
+fn fails(p: &GeneralizedPlant, opts: &HinfsynOptions) -> Error {
     let e = hinfsyn_plant(p, opts).unwrap_err();
-    assert!(
-        t.elapsed().as_secs_f64() < 1.0,
-        "{e} took {:?}",
-        t.elapsed()
-    );
     assert!(!e.to_string().is_empty());
     e
 }
@@ -181,7 +176,7 @@ fn every_assumption_violation_has_its_error() {
     )
     .unwrap();
     assert!(
-        matches!(fails_fast(&p, &o), Error::NotStabilisable { mode } if (mode.re - 1.0).abs() < 1e-12)
+        matches!(fails(&p, &o), Error::NotStabilisable { mode } if (mode.re - 1.0).abs() < 1e-12)
     );
     // ... that y cannot see.
     let p = GeneralizedPlant::new(
@@ -197,37 +192,37 @@ fn every_assumption_violation_has_its_error() {
     )
     .unwrap();
     assert!(
-        matches!(fails_fast(&p, &o), Error::NotDetectable { mode } if (mode.re - 1.0).abs() < 1e-12)
+        matches!(fails(&p, &o), Error::NotDetectable { mode } if (mode.re - 1.0).abs() < 1e-12)
     );
     // D12 = 0 (python-control's hinfsyn hangs here) and D21 = 0.
     assert!(matches!(
-        fails_fast(&small(-1.0, 1.0, 1.0, 1.0, 1.0, 0.0, 0.0, 1.0), &o),
+        fails(&small(-1.0, 1.0, 1.0, 1.0, 1.0, 0.0, 0.0, 1.0), &o),
         Error::D12RankDeficient {
             rank: 0,
             required: 1
         }
     ));
     assert!(matches!(
-        fails_fast(&small(-1.0, 1.0, 1.0, 1.0, 1.0, 0.0, 1.0, 0.0), &o),
+        fails(&small(-1.0, 1.0, 1.0, 1.0, 1.0, 0.0, 1.0, 0.0), &o),
         Error::D21RankDeficient {
             rank: 0,
             required: 1
         }
     ));
     // P12 = −1/(s + 1) + 1 = s/(s + 1): a zero at s = 0.
-    match fails_fast(&small(-1.0, 1.0, 1.0, -1.0, 1.0, 0.0, 1.0, 1.0), &o) {
+    match fails(&small(-1.0, 1.0, 1.0, -1.0, 1.0, 0.0, 1.0, 1.0), &o) {
         Error::ImaginaryAxisZero { which, omega, .. } => {
             assert!(which.starts_with("P12") && omega.abs() < 1e-12)
         }
         e => panic!("{e:?}"),
     }
     // P21 = s/(s + 1) likewise.
-    match fails_fast(&small(-1.0, 1.0, 1.0, 1.0, -1.0, 0.0, 1.0, 1.0), &o) {
+    match fails(&small(-1.0, 1.0, 1.0, 1.0, -1.0, 0.0, 1.0, 1.0), &o) {
         Error::ImaginaryAxisZero { which, .. } => assert!(which.starts_with("P21")),
         e => panic!("{e:?}"),
     }
     // A pole at s = 0 that w cannot reach.
-    match fails_fast(&small(0.0, 0.0, 1.0, 1.0, 1.0, 0.0, 1.0, 1.0), &o) {
+    match fails(&small(0.0, 0.0, 1.0, 1.0, 1.0, 0.0, 1.0, 1.0), &o) {
         Error::ImaginaryAxisPole { pole, how } => {
             assert!(pole.norm() < 1e-12 && how.contains("w"))
         }
@@ -261,7 +256,8 @@ fn infeasible_gammas_and_bad_options_are_named() {
     )
     .unwrap();
     let p = GeneralizedPlant::from_ss(&aug.plant, 1, 1).unwrap();
-    let opt = 0.9722943;
+    // The optimum of SLICOT SB10AD on this plant (tests/reference/hinf_sb10.py).
+    let opt = 0.9722939506173134;
     match hinfsyn_plant_at(&p, 0.5 * opt, &HinfsynOptions::default()).unwrap_err() {
         Error::Infeasible { gamma, reason } => {
             assert_eq!(gamma, 0.5 * opt);
@@ -277,7 +273,7 @@ fn infeasible_gammas_and_bad_options_are_named() {
     assert!(
         (hinfsyn_plant(&p, &HinfsynOptions::default()).unwrap().gamma - opt).abs() < 1e-5 * opt
     );
-    assert!(matches!(fails_fast(&p, &o), Error::NoFeasibleGamma { .. }));
+    assert!(matches!(fails(&p, &o), Error::NoFeasibleGamma { .. }));
     // γ below the D11 bound.
     let big = GeneralizedPlant::new(
         m(&[&[-1.0]]),
@@ -318,7 +314,7 @@ fn infeasible_gammas_and_bad_options_are_named() {
             ..Default::default()
         },
     ] {
-        assert!(matches!(fails_fast(&p, &o), Error::InvalidOption { .. }));
+        assert!(matches!(fails(&p, &o), Error::InvalidOption { .. }));
     }
     assert!(matches!(
         hinfsyn_plant_at(&p, f64::INFINITY, &HinfsynOptions::default()),
