@@ -13,7 +13,8 @@
 //! the seabed seen so far (the line through the LH and LS points) would reach z — by the
 //! factor `echo_fraction` — the echo is an obstacle, in both modes and whatever the slope
 //! seen so far (a wall rising from a flat bed is one; the echo of an ordinary slope lies
-//! where the slope says and is not). The forward echoes also trace the obstacle's face
+//! where the slope says and is not), or where the slope seen is itself steeper than the
+//! vehicle can follow at its speed (`gradient·u > climb_fraction·w_c`). The forward echoes also trace the obstacle's face
 //! as the vehicle climbs: each 0.5 m of climb, the hit point x + d either stays (a wall)
 //! or recedes (a slope of gradient g); a face the vehicle can follow,
 //! `g·u ≤ climb_fraction·w_c`, is left to the field like any slope. An obstacle's top is unknown and may reach the
@@ -25,7 +26,14 @@
 //! stops when the echo clears the top; the seabed seen (the LF points counted
 //! `wall_allowance` higher) then keeps the reference `seabed_margin` above the crest.
 //! Starting only when the climb requires it leaves the bottom following over slopes to the
-//! field. In depth mode every forward echo also asks for the climb of a wall of unknown
+//! field. The vehicle follows its reference with a lag (`climb_lag`): the seabed seen
+//! within the distance it covers meanwhile, and an obstacle's guessed top, count at full
+//! height; only beyond it does the look-ahead's ramp (`climb_rate`) lower them. Where the
+//! seabed seen leaves less water than both margins, the reference is the middle of the
+//! gap between the surface and the seabed; where a wall guess reaches the surface the
+//! reference stays `seabed_margin` above the seabed known to be there (the LF echoes at
+//! their depth). Where a guard holds the reference, a hold bias ([`Guards::hold_time`])
+//! brings the vehicle itself there, whatever the controller's slow tracking offset. In depth mode every forward echo also asks for the climb of a wall of unknown
 //! top (see [`Guards::wall_allowance`]): the seabed at the vehicle's depth is an obstacle to
 //! depth keeping. Without look-ahead (`lookahead: false`) none of this runs: LH alone, the
 //! paper's method.
@@ -81,6 +89,16 @@ pub struct Guards {
     /// The shortest time constant (s) of the reference's approach to an equilibrium of the
     /// field: where the field is steeper, the command gain is reduced.
     pub min_time_constant: f64,
+    /// With look-ahead, where a guard holds the reference (the surface margin, the seabed
+    /// margin, a narrow gap's middle) the vehicle itself is brought there: the command is
+    /// the guard plus a bias that integrates the vehicle's distance from it,
+    /// `db/dt = (guard − z)/hold_time` (default 3 s) while the vehicle is within `lead` of
+    /// the guard, |b| ≤ `lead`/2, decaying with the same time constant once no guard holds.
+    /// A controller whose loop keeps a slow tracking offset would otherwise hold the vehicle
+    /// short of the guard: the paper's K has a lag dipole (a pole at −0.0099 and a zero at
+    /// −0.0015 rad/s), and after a long climb its vehicle stays 0.3–0.7 m below a reference
+    /// that has stopped, for minutes.
+    pub hold_time: f64,
 }
 
 impl Default for Guards {
@@ -101,12 +119,24 @@ impl Default for Guards {
             echo_fraction: 0.7,
             climb_fraction: 0.6,
             wall_climb_rate: 0.7,
+            hold_time: 3.0,
         }
     }
 }
 
 /// The climb (m) over which the gradient of a face echoed ahead is measured.
 const FACE_RISE: f64 = 0.5;
+
+/// Which altimeter saw a seabed point.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Echo {
+    /// LH or LS: the seabed below or 45° ahead.
+    Below,
+    /// LF, where the seabed seen predicts it.
+    Forward,
+    /// LF, an obstacle (see [`Law::is_obstacle`]).
+    Obstacle,
+}
 
 /// Median of the last three samples of one sensor (rejects isolated outliers).
 #[derive(Clone, Debug, Default)]
@@ -136,17 +166,23 @@ pub struct Law {
     mode: Mode,
     guards: Guards,
     lookahead: bool,
-    /// The depth reference z_ref.
+    /// The depth reference z_ref (the command: the guidance's goal plus the hold bias).
     pub z_ref: f64,
+    /// The depth the guidance moves and guards (z_ref without the hold bias).
+    goal: f64,
+    /// The hold bias (see [`Guards::hold_time`]).
+    bias: f64,
     rate: f64,
-    /// Seabed points seen ahead: (x, z, from the forward altimeter).
-    seabed_seen: Vec<(f64, f64, bool)>,
+    /// Seabed points seen ahead: (x, z, which echo).
+    seabed_seen: Vec<(f64, f64, Echo)>,
     lh: Median3,
     ls: Median3,
     lf: Median3,
     last_h: Option<f64>,
     floor: f64,
     floor_echo: f64,
+    /// The seabed known ahead: LH, LS and the LF echoes at their own depth.
+    floor_known: f64,
     lf_range: Option<f64>,
     ls_range: Option<f64>,
     lh_range: Option<f64>,
@@ -169,6 +205,8 @@ impl Law {
             guards,
             lookahead,
             z_ref: z0,
+            goal: z0,
+            bias: 0.0,
             rate: 0.0,
             seabed_seen: Vec::new(),
             lh: Median3::default(),
@@ -177,6 +215,7 @@ impl Law {
             last_h: None,
             floor: f64::NEG_INFINITY,
             floor_echo: f64::NEG_INFINITY,
+            floor_known: f64::NEG_INFINITY,
             lf_range: None,
             ls_range: None,
             lh_range: None,
@@ -274,14 +313,20 @@ impl Law {
             self.lh_range = lh;
             self.track_face(x, z, lf);
             if let Some(d) = lh {
-                self.seabed_seen.push((x, z - d, false));
+                self.seabed_seen.push((x, z - d, Echo::Below));
             }
             if let Some(d) = ls {
-                self.seabed_seen.push((x + s * d, z - s * d, false));
+                self.seabed_seen.push((x + s * d, z - s * d, Echo::Below));
             }
             if let Some(d) = lf {
-                self.seabed_seen
-                    .push((x + d, z + self.guards.wall_allowance, true));
+                // In depth mode any seabed at the vehicle's depth is an obstacle.
+                let depth_mode = matches!(self.mode, Mode::Depth(_));
+                let kind = if depth_mode || self.is_obstacle(d, speed) {
+                    Echo::Obstacle
+                } else {
+                    Echo::Forward
+                };
+                self.seabed_seen.push((x + d, z, kind));
             }
             let horizon = speed.abs() * self.guards.lookahead_time;
             self.seabed_seen.retain(|p| p.0 >= x - 1.0);
@@ -291,15 +336,31 @@ impl Law {
                 0.0
             };
             let here = lh.map(|d| z - d).unwrap_or(f64::NEG_INFINITY);
-            let floor = |with_lf: bool| {
+            // The vehicle follows its reference with the climb lag: seabed seen within the
+            // distance it covers meanwhile counts at its full height, and so does the
+            // guessed top of an obstacle (`allowance` above its echo); that of a forward
+            // echo where the seabed seen predicts it only as a ramp from the vehicle.
+            let near = speed.abs() * self.climb_lag;
+            let ramp = |p: &(f64, f64, Echo), lift: f64, from: f64| {
+                p.1 + lift - grad * (p.0 - x - from).max(0.0)
+            };
+            let floor = |allowance: Option<f64>| {
                 self.seabed_seen
                     .iter()
-                    .filter(|p| p.0 <= x + horizon && (with_lf || !p.2))
-                    .map(|p| p.1 - grad * (p.0 - x).max(0.0))
+                    .filter(|p| p.0 <= x + horizon && (allowance.is_some() || p.2 == Echo::Below))
+                    .map(|p| {
+                        let a = allowance.unwrap_or(0.0);
+                        match p.2 {
+                            Echo::Below => ramp(p, 0.0, near),
+                            Echo::Obstacle => ramp(p, a, near),
+                            Echo::Forward => ramp(p, 0.0, near).max(ramp(p, a, 0.0)),
+                        }
+                    })
                     .fold(here, f64::max)
             };
-            let zb = floor(true);
-            self.floor_echo = floor(false);
+            let zb = floor(Some(self.guards.wall_allowance));
+            self.floor_echo = floor(None);
+            self.floor_known = floor(Some(0.0));
             self.floor = zb;
             if zb.is_finite() {
                 z - zb
@@ -405,8 +466,19 @@ impl Law {
     fn is_obstacle(&self, d: f64, speed: f64) -> bool {
         let g = &self.guards;
         let followable =
-            self.face_gradient * speed.abs() <= g.climb_fraction * self.climb_capability;
-        !followable && d < g.echo_fraction * self.expected_forward_range()
+            |gradient: f64| gradient * speed.abs() <= g.climb_fraction * self.climb_capability;
+        let short = d < g.echo_fraction * self.expected_forward_range();
+        !followable(self.face_gradient) && (short || !followable(self.seen_gradient()))
+    }
+
+    /// The gradient of the seabed seen below and ahead: the line through the LH and LS
+    /// points (0 if one echo is missing).
+    fn seen_gradient(&self) -> f64 {
+        let s = std::f64::consts::FRAC_1_SQRT_2;
+        match (self.lh_range, self.ls_range) {
+            (Some(h), Some(l)) if l > 0.0 => (h - s * l) / (s * l),
+            _ => 0.0,
+        }
     }
 
     /// The climb rate an obstacle echoed at range d asks for. Its top is unknown: it may
@@ -444,24 +516,53 @@ impl Law {
             return;
         }
         let g = &self.guards;
-        let mut r = self.z_ref + self.rate * dt;
+        let mut r = self.goal + self.rate * dt;
         r = r.clamp(z - g.lead, z + g.lead_up);
         let top = -g.surface_margin;
-        if self.lookahead {
-            let hard = self.floor_echo + g.seabed_margin;
-            let soft = self.floor + g.seabed_margin;
-            if hard > top {
-                // A shoal closer to the surface than both margins: the middle of the gap.
-                r = 0.5 * (top + self.floor_echo);
-            } else {
-                // A wall guess (LF) that reaches the surface yields to it: the middle
-                // between the surface margin and the seabed actually seen.
-                let bottom = if soft > top { 0.5 * (top + hard) } else { soft };
-                r = r.clamp(bottom, top);
-            }
-        } else {
-            r = r.min(top);
+        if !self.lookahead {
+            self.goal = r.min(top);
+            self.z_ref = self.goal;
+            return;
         }
-        self.z_ref = r;
+        let hard = self.floor_echo + g.seabed_margin;
+        let soft = self.floor + g.seabed_margin;
+        let held = if hard > top {
+            // A shoal closer to the surface than both margins: the middle of the gap
+            // between the surface and the seabed seen.
+            r = 0.5 * self.floor_echo.min(0.0);
+            true
+        } else {
+            // A wall guess (LF) that reaches the surface yields to it: the reference stays
+            // at least `seabed_margin` above the seabed known to be there (LF echoes at
+            // their depth) and the middle between the surface margin and the seabed seen.
+            let known = (self.floor_known + g.seabed_margin).min(top);
+            let bottom = if soft > top {
+                known.max(0.5 * (top + hard))
+            } else {
+                soft
+            };
+            let c = r.clamp(bottom, top);
+            std::mem::replace(&mut r, c) != c
+        };
+        self.goal = r;
+        self.bias = self.hold_bias(held, r - z, dt);
+        self.z_ref = r + self.bias;
+    }
+
+    /// The hold bias after dt (see [`Guards::hold_time`]): while a guard holds the goal and
+    /// the vehicle is within `lead` of it, `db/dt = (goal − z)/hold_time`, |b| ≤ `lead`/2 (a
+    /// climb still further away is a transient, not an offset); held once the vehicle is
+    /// further away; decaying with `hold_time` once no guard holds.
+    fn hold_bias(&self, held: bool, error: f64, dt: f64) -> f64 {
+        let g = &self.guards;
+        let k = (dt / g.hold_time).min(1.0);
+        let half = 0.5 * g.lead;
+        if !held {
+            self.bias * (1.0 - k)
+        } else if error.abs() < g.lead {
+            (self.bias + k * error).clamp(-half, half)
+        } else {
+            self.bias
+        }
     }
 }

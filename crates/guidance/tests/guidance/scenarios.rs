@@ -126,9 +126,11 @@ pub(crate) fn assert_claims(case: Case, r: &SimResult) {
                 within(15.0, 30.0).all(|s| s.z > -7.0 && s.h > 0.8),
                 "{case:?}: shelf"
             );
-            // In the deep section it reaches z_d.
+            // In the deep section it reaches z_d (with look-ahead it starts rising from
+            // x ≈ 60.4 for the cliff at 62: seabed seen within the distance it covers in its
+            // climb lag, 0.5 m/s × 3.04 s, counts at full height).
             assert!(
-                within(52.0, 61.0).all(|s| abs_diff_eq!(s.z, -7.0, epsilon = 0.1)),
+                within(52.0, 60.0).all(|s| abs_diff_eq!(s.z, -7.0, epsilon = 0.1)),
                 "{case:?}: deep"
             );
         }
