@@ -36,8 +36,9 @@
 //!   gives from rest through the nonlinear heave dynamics ([`HeaveModel::acceleration`]
 //!   integrated by RK4, not a steady rate) in the time it takes to reach the point at its
 //!   speed, less one guidance period to react;
-//! - a seabed point within [`MIN_GAP`] (0.3 m) of the surface leaves no
-//!   passage: unavoidable (as a collision or a surfacing, whichever the vehicle chooses);
+//! - a seabed point within [`MIN_GAP`] (0.35 m, the height of the paper's vehicle) of the
+//!   surface leaves no passage: unavoidable (as a collision or a surfacing, whichever the
+//!   vehicle chooses);
 //! - z_max: in altitude mode the guidance is expected to follow the seabed down to z_max
 //!   and no further (it may always hold a depth above z_max: the seabed below it is no
 //!   obstacle), so a z_max violation is never unavoidable unless the vehicle starts below

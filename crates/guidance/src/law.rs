@@ -53,6 +53,10 @@ pub struct Guards {
     pub lead: f64,
     /// Bound on z_ref − z (m) upwards: climbing away from the seabed may lead further.
     pub lead_up: f64,
+    /// Bound on z_ref − z (m) upwards during an obstacle climb (look-ahead; default 4 m): the
+    /// controller's thrust grows with the lead, and the climb the law plans with is that of
+    /// the thrust limit, not of `lead_up` (the paper's K gives ≈ 190 N for 2.5 m).
+    pub lead_climb: f64,
     /// The reference stays at least this far below the surface (m).
     pub surface_margin: f64,
     /// Range of a repulsive field of the surface (m), gain `surface_gain`: near the surface
@@ -91,13 +95,13 @@ pub struct Guards {
     pub min_time_constant: f64,
     /// With look-ahead, where a guard holds the reference (the surface margin, the seabed
     /// margin, a narrow gap's middle) the vehicle itself is brought there: the command is
-    /// the guard plus a bias that integrates the vehicle's distance from it,
-    /// `db/dt = (guard − z)/hold_time` (default 3 s) while the vehicle is within `lead` of
-    /// the guard, |b| ≤ `lead`/2, decaying with the same time constant once no guard holds.
-    /// A controller whose loop keeps a slow tracking offset would otherwise hold the vehicle
-    /// short of the guard: the paper's K has a lag dipole (a pole at −0.0099 and a zero at
-    /// −0.0015 rad/s), and after a long climb its vehicle stays 0.3–0.7 m below a reference
-    /// that has stopped, for minutes.
+    /// the guard plus a bias that integrates the vehicle's distance from it, predicted
+    /// 0.5 s ahead from its heave rate, `db/dt = (guard − z − 0.5·ż)/hold_time` (default
+    /// 2 s), while that distance is within `lead`; |b| ≤ `lead`/2; it decays with the same
+    /// time constant once no guard holds. A controller whose loop keeps a slow tracking
+    /// offset would otherwise hold the vehicle short of the guard: the paper's K has a lag
+    /// dipole (a pole at −0.0099 and a zero at −0.0015 rad/s), and after a long climb its
+    /// vehicle stays 0.3–1 m below a reference that has stopped, for minutes.
     pub hold_time: f64,
 }
 
@@ -108,6 +112,7 @@ impl Default for Guards {
             rate_limit: 1.5,
             lead: 1.0,
             lead_up: 2.5,
+            lead_climb: 4.0,
             surface_margin: 0.3,
             surface_range: 1.5,
             surface_gain: 0.5,
@@ -119,13 +124,22 @@ impl Default for Guards {
             echo_fraction: 0.7,
             climb_fraction: 0.6,
             wall_climb_rate: 0.7,
-            hold_time: 3.0,
+            hold_time: 2.0,
         }
     }
 }
 
+/// How far ahead (s) the hold bias predicts the vehicle's distance from a guard.
+const HOLD_LEAD: f64 = 0.5;
+/// Time constant (s) of the filter on the measured depth's rate.
+const HEAVE_RATE_FILTER: f64 = 0.5;
+
 /// The climb (m) over which the gradient of a face echoed ahead is measured.
 const FACE_RISE: f64 = 0.5;
+/// The least recession (m) of the forward hit point over [`FACE_RISE`] that measures a
+/// face's gradient: less is the altimeters' noise (up to 0.1 m each echo) on a wall, and
+/// the face counts as one (faces steeper than 2:1, 63°, are walls).
+const FACE_RUN: f64 = 0.25;
 
 /// Which altimeter saw a seabed point.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -195,6 +209,13 @@ pub struct Law {
     climb_capability: f64,
     /// The time (s) from a climb command to the vehicle climbing at its rate.
     climb_lag: f64,
+    /// Whether the last update asked for an obstacle climb.
+    obstacle_climbing: bool,
+    /// The last measured depth given to [`Law::advance`].
+    z_prev: Option<f64>,
+    /// The heave rate ż estimated from the measured depth (low-passed over
+    /// [`HEAVE_RATE_FILTER`]).
+    heave_rate: f64,
 }
 
 impl Law {
@@ -223,6 +244,9 @@ impl Law {
             face_gradient: f64::INFINITY,
             climb_capability: f64::INFINITY,
             climb_lag: 0.0,
+            obstacle_climbing: false,
+            z_prev: None,
+            heave_rate: 0.0,
         }
         .with_vehicle(&HeaveModel::default(), None)
     }
@@ -399,6 +423,7 @@ impl Law {
         let k = self.mode.command_gain();
         let k_eff = k / (k.abs() * slope.abs() * g.min_time_constant).max(1.0);
         let mut rate = k_eff * f;
+        self.obstacle_climbing = false;
         if self.lookahead {
             if let Some(d) = self.lf_range {
                 // In depth mode any seabed at the vehicle's depth ahead is an obstacle to
@@ -410,6 +435,7 @@ impl Law {
                 let climb = self.obstacle_climb(z, d, speed);
                 if climb > 0.0 && self.is_obstacle(d, speed) {
                     rate = rate.max(climb);
+                    self.obstacle_climbing = true;
                 }
             }
         }
@@ -448,7 +474,7 @@ impl Law {
             Some(a) if z - a.1 < FACE_RISE => {}
             Some(a) => {
                 let run = hit.0 - a.0;
-                self.face_gradient = if run > 0.0 {
+                self.face_gradient = if run > FACE_RUN {
                     (z - a.1) / run
                 } else {
                     f64::INFINITY
@@ -468,7 +494,7 @@ impl Law {
         let followable =
             |gradient: f64| gradient * speed.abs() <= g.climb_fraction * self.climb_capability;
         let short = d < g.echo_fraction * self.expected_forward_range();
-        !followable(self.face_gradient) && (short || !followable(self.seen_gradient()))
+        !followable(self.seen_gradient()) || (short && !followable(self.face_gradient))
     }
 
     /// The gradient of the seabed seen below and ahead: the line through the LH and LS
@@ -517,7 +543,12 @@ impl Law {
         }
         let g = &self.guards;
         let mut r = self.goal + self.rate * dt;
-        r = r.clamp(z - g.lead, z + g.lead_up);
+        let up = if self.obstacle_climbing {
+            g.lead_up.max(g.lead_climb)
+        } else {
+            g.lead_up
+        };
+        r = r.clamp(z - g.lead, z + up);
         let top = -g.surface_margin;
         if !self.lookahead {
             self.goal = r.min(top);
@@ -545,14 +576,22 @@ impl Law {
             std::mem::replace(&mut r, c) != c
         };
         self.goal = r;
-        self.bias = self.hold_bias(held, r - z, dt);
+        if let Some(zp) = self.z_prev {
+            let k = (dt / HEAVE_RATE_FILTER).min(1.0);
+            self.heave_rate += k * ((z - zp) / dt - self.heave_rate);
+        }
+        self.z_prev = Some(z);
+        // The distance predicted HOLD_LEAD ahead: a vehicle still closing on the guard
+        // is a transient, not an offset.
+        self.bias = self.hold_bias(held, r - z - HOLD_LEAD * self.heave_rate, dt);
         self.z_ref = r + self.bias;
     }
 
     /// The hold bias after dt (see [`Guards::hold_time`]): while a guard holds the goal and
-    /// the vehicle is within `lead` of it, `db/dt = (goal − z)/hold_time`, |b| ≤ `lead`/2 (a
-    /// climb still further away is a transient, not an offset); held once the vehicle is
-    /// further away; decaying with `hold_time` once no guard holds.
+    /// the vehicle's predicted distance `error` from it is within `lead`,
+    /// `db/dt = error/hold_time`, |b| ≤ `lead`/2 (a climb still further away is a
+    /// transient, not an offset); held once the vehicle is further away; decaying with
+    /// `hold_time` once no guard holds.
     fn hold_bias(&self, held: bool, error: f64, dt: f64) -> f64 {
         let g = &self.guards;
         let k = (dt / g.hold_time).min(1.0);

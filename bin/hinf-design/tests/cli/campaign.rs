@@ -34,10 +34,13 @@ fn three_hundred_runs_give_the_same_counts_on_one_thread_and_two() {
     let failures = a["failures"].as_array().unwrap();
     let unavoidable = a["unavoidable_runs"].as_array().unwrap();
     assert_eq!(count(&a, "unavoidable") as usize, unavoidable.len());
-    // Every avoidable failure is listed, and counted under what it did.
+    // Every avoidable failure is listed, and counted under what it did: none (the 27
+    // unavoidable runs, passages narrower than the hull or climbs too short, apart).
     let collided = failures.iter().filter(|f| f["collided"] == true).count();
     assert_eq!(count(&a, "collided") as usize, collided);
     assert!(count(&a, "surfaced") + count(&a, "z_max_violated") <= failures.len() as u64);
+    assert!(failures.is_empty(), "{failures:?}");
+    assert_eq!(count(&a, "unavoidable"), 27);
     for u in unavoidable {
         assert!(u["reason"].as_str().is_some_and(|r| !r.is_empty()), "{u}");
     }

@@ -9,9 +9,10 @@ use crate::{HeaveModel, Scenario, Seabed};
 /// noise, below which "over it" and "on it" are the same to the vehicle.
 pub const CLEARANCE: f64 = 0.1;
 /// The narrowest passage (m) between a seabed top and the surface a vehicle can fly
-/// through: its centre (the simulation's point) is half a hull diameter (≈ 0.3 m for a small
-/// AUV) away from either, with the depth gauge's few centimetres of error.
-pub const MIN_GAP: f64 = 0.3;
+/// through: the height of the paper's vehicle (1.1 × 0.385 × 0.35 m). The simulation's
+/// vehicle is a point; a real hull in a narrower gap touches the seabed or breaks the
+/// surface wherever it is put.
+pub const MIN_GAP: f64 = 0.35;
 /// Spacing (m) of the points sampled on rising seabed segments.
 const SAMPLE: f64 = 0.25;
 /// Non-rising seabed (m) that separates two obstacles (see [`rising_points`]).
