@@ -549,7 +549,14 @@ impl Law {
             g.lead_up
         };
         r = r.clamp(z - g.lead, z + up);
-        let top = -g.surface_margin;
+        // During an obstacle climb the reference may rise to half the surface margin: the
+        // vehicle ends a climb still below its reference (the loop's lag), and a climb
+        // planned to stop at the margin arrives short of crests just below it.
+        let top = if self.obstacle_climbing {
+            -0.5 * g.surface_margin
+        } else {
+            -g.surface_margin
+        };
         if !self.lookahead {
             self.goal = r.min(top);
             self.z_ref = self.goal;
@@ -588,7 +595,8 @@ impl Law {
     }
 
     /// The hold bias after dt (see [`Guards::hold_time`]): while a guard holds the goal and
-    /// the vehicle's predicted distance `error` from it is within `lead`,
+    /// the vehicle's predicted distance `error` from it is within `lead` (`lead_climb`
+    /// during an obstacle climb),
     /// `db/dt = error/hold_time`, |b| ≤ `lead`/2 (a climb still further away is a
     /// transient, not an offset); held once the vehicle is further away; decaying with
     /// `hold_time` once no guard holds.
@@ -596,9 +604,15 @@ impl Law {
         let g = &self.guards;
         let k = (dt / g.hold_time).min(1.0);
         let half = 0.5 * g.lead;
+        // During an obstacle climb the vehicle may be as far behind as the climb's lead.
+        let reach = if self.obstacle_climbing {
+            g.lead_climb.max(g.lead)
+        } else {
+            g.lead
+        };
         if !held {
             self.bias * (1.0 - k)
-        } else if error.abs() < g.lead {
+        } else if error.abs() < reach {
             (self.bias + k * error).clamp(-half, half)
         } else {
             self.bias
