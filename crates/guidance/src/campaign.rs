@@ -57,6 +57,7 @@ mod generator;
 pub use feasibility::{mission_depth, CLEARANCE, MIN_GAP};
 pub use generator::{RUN_IN, RUN_OUT, TOP_MAX};
 
+pub use crate::monte_carlo::Outcome;
 use crate::monte_carlo::{run_seed, Quantiles, MAX_RUNS};
 use crate::{simulate, Error, Metrics, Result, Scenario};
 use lti::StateSpace;
@@ -183,18 +184,6 @@ pub fn generate(run_seed: u64, controller: &StateSpace) -> Result<Case> {
 /// ```
 pub fn feasibility(s: &Scenario) -> Feasibility {
     feasibility::feasibility(s)
-}
-
-/// How one run of a campaign ended.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Outcome {
-    /// It flew to the end; its metrics.
-    Completed(Metrics),
-    /// Its state stopped being finite at `t` (s).
-    Diverged {
-        /// Time (s).
-        t: f64,
-    },
 }
 
 /// One run of a campaign.

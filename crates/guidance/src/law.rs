@@ -446,16 +446,8 @@ impl Law {
     /// straight line through the LH point (x, z − LH) and the LS point
     /// (x + LS/√2, z − LS/√2), if it rises; +∞ if it does not or one echo is missing.
     fn expected_forward_range(&self) -> f64 {
-        let s = std::f64::consts::FRAC_1_SQRT_2;
-        match (self.lh_range, self.ls_range) {
-            (Some(h), Some(l)) if l > 0.0 => {
-                let (run, rise) = (s * l, h - s * l);
-                if rise > 0.0 {
-                    h * run / rise
-                } else {
-                    f64::INFINITY
-                }
-            }
+        match (self.lh_range, self.seen_gradient()) {
+            (Some(h), g) if g > 0.0 => h / g,
             _ => f64::INFINITY,
         }
     }

@@ -237,13 +237,13 @@ pub struct Quantiles {
     pub p50: f64,
 }
 
-/// How one run ended.
+/// How one run (of a Monte-Carlo set or a campaign) ended.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Outcome {
     /// It flew to the end; its metrics.
     Completed(Metrics),
-    /// Its state stopped being finite at `t` (s): the loop is unstable for these
-    /// coefficients.
+    /// Its state stopped being finite at `t` (s): the loop is unstable (for a Monte-Carlo
+    /// flight, with its coefficients).
     Diverged {
         /// Time (s).
         t: f64,

@@ -2,30 +2,15 @@
 //! with known answers (against an independent integration of the heave model), and the
 //! campaign's independence of the thread count.
 
-use super::common::paper_k;
+use super::common::{lookahead_scenario, paper_k};
 use guidance::campaign::{campaign, feasibility, generate, Feasibility, Feature, TOP_MAX};
-use guidance::sensors::{Altimeters, Noise};
-use guidance::{AltitudeMode, DepthMode, Disturbance, Guards, HeaveModel, Mode, Scenario, Seabed};
+use guidance::sensors::Altimeters;
+use guidance::{AltitudeMode, DepthMode, HeaveModel, Mode, Scenario, Seabed};
 
 fn base(mode: Mode, seabed: Seabed, z0: f64, speed: f64, thrust: Option<f64>) -> Scenario {
-    Scenario {
-        mode,
-        speed,
-        duration: 100.0 / speed,
-        dt: 0.01,
-        guidance_period: 0.1,
-        seabed,
-        start: (0.0, z0),
-        controller: paper_k(),
-        disturbance: Disturbance::default(),
-        noise: Noise::default(),
-        thrust_limit: thrust,
-        lookahead: true,
-        model: HeaveModel::default(),
-        altimeters: Altimeters::default(),
-        guards: Guards::default(),
-        sampling: None,
-    }
+    let mut s = lookahead_scenario(mode, seabed, z0, speed, 100.0 / speed);
+    s.thrust_limit = thrust;
+    s
 }
 
 fn altitude(h_d: f64) -> Mode {

@@ -11,3 +11,32 @@ pub fn paper_k() -> lti::StateSpace {
     .to_ss()
     .unwrap()
 }
+
+/// A look-ahead scenario flown with the paper's K: the default model, sensors, noise and
+/// guards, no thrust limit, dt = 0.01 s, a guidance period of 0.1 s, starting at x = 0.
+pub fn lookahead_scenario(
+    mode: guidance::Mode,
+    seabed: guidance::Seabed,
+    start_z: f64,
+    speed: f64,
+    duration: f64,
+) -> guidance::Scenario {
+    guidance::Scenario {
+        mode,
+        speed,
+        duration,
+        dt: 0.01,
+        guidance_period: 0.1,
+        seabed,
+        start: (0.0, start_z),
+        controller: paper_k(),
+        disturbance: guidance::Disturbance::default(),
+        noise: guidance::sensors::Noise::default(),
+        thrust_limit: None,
+        lookahead: true,
+        model: guidance::HeaveModel::default(),
+        altimeters: guidance::sensors::Altimeters::default(),
+        guards: guidance::Guards::default(),
+        sampling: None,
+    }
+}

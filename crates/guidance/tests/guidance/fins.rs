@@ -5,7 +5,7 @@
 
 use guidance::*;
 
-use crate::common::paper_k;
+use crate::common::lookahead_scenario;
 
 /// A flat seabed at `floor` with a sheer fin `height` m high and `width` m wide at x = `at`
 /// (a wall, if `width` is infinite: the seabed stays up).
@@ -27,24 +27,13 @@ fn fin(floor: f64, at: f64, height: f64, width: f64) -> Vec<(f64, f64)> {
 
 fn scenario(mode: Mode, seabed: &[(f64, f64)], speed: f64) -> Scenario {
     let length = seabed.last().unwrap().0;
-    Scenario {
+    lookahead_scenario(
         mode,
+        Seabed::new(seabed).unwrap(),
+        -0.5,
         speed,
-        duration: length / speed,
-        dt: 0.01,
-        guidance_period: 0.1,
-        seabed: Seabed::new(seabed).unwrap(),
-        start: (0.0, -0.5),
-        controller: paper_k(),
-        disturbance: Disturbance::default(),
-        noise: sensors::Noise::default(),
-        thrust_limit: None,
-        lookahead: true,
-        model: HeaveModel::default(),
-        altimeters: sensors::Altimeters::default(),
-        guards: Guards::default(),
-        sampling: None,
-    }
+        length / speed,
+    )
 }
 
 fn altitude(h_d: f64) -> Mode {

@@ -3,28 +3,18 @@
 
 use guidance::*;
 
-use crate::common::paper_k;
+use crate::common::lookahead_scenario;
 
 fn fly(mode: Mode, seabed: &[(f64, f64)], speed: f64, noise: sensors::Noise) -> Metrics {
     let length = seabed.last().unwrap().0 + 10.0;
-    let s = Scenario {
+    let mut s = lookahead_scenario(
         mode,
+        Seabed::new(seabed).unwrap(),
+        -0.5,
         speed,
-        duration: length / speed,
-        dt: 0.01,
-        guidance_period: 0.1,
-        seabed: Seabed::new(seabed).unwrap(),
-        start: (0.0, -0.5),
-        controller: paper_k(),
-        disturbance: Disturbance::default(),
-        noise,
-        thrust_limit: None,
-        lookahead: true,
-        model: HeaveModel::default(),
-        altimeters: sensors::Altimeters::default(),
-        guards: Guards::default(),
-        sampling: None,
-    };
+        length / speed,
+    );
+    s.noise = noise;
     simulate(&s).unwrap().metrics
 }
 
