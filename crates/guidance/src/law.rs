@@ -26,7 +26,11 @@
 //! stops when the echo clears the top; the seabed seen (the LF points counted
 //! `wall_allowance` higher) then keeps the reference `seabed_margin` above the crest.
 //! Starting only when the climb requires it leaves the bottom following over slopes to the
-//! field. The vehicle follows its reference with a lag (`climb_lag`): the seabed seen
+//! field. An LS echo on a rise steeper than the vehicle can follow, while LF sees nothing,
+//! is a rise whose top is unknown but below the vehicle: the reference does not descend
+//! below the vehicle's depth over it until LS sees its top (a fin or a trench's far wall
+//! met while descending is otherwise seen too late, the LS ray climbing its face only as
+//! fast as the vehicle closes in). The vehicle follows its reference with a lag (`climb_lag`): the seabed seen
 //! within the distance it covers meanwhile, and an obstacle's guessed top, count at full
 //! height; only beyond it does the look-ahead's ramp (`climb_rate`) lower them. Where the
 //! seabed seen leaves less water than both margins, the reference is the middle of the
@@ -142,10 +146,15 @@ const FACE_RISE: f64 = 0.5;
 const FACE_RUN: f64 = 0.25;
 
 /// Which altimeter saw a seabed point.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 enum Echo {
     /// LH or LS: the seabed below or 45° ahead.
     Below,
+    /// LS, on a rise steeper than the vehicle can follow (see [`Law::is_steep`]) while LF
+    /// saw nothing: the rise's top is unknown but below the vehicle's depth then. The field
+    /// is the highest its top is guessed at (`seabed_margin` below that depth, so that the
+    /// reference does not descend onto it).
+    Rise(f64),
     /// LF, where the seabed seen predicts it.
     Forward,
     /// LF, an obstacle (see [`Law::is_obstacle`]).
@@ -205,6 +214,8 @@ pub struct Law {
     /// The gradient of the face the forward echoes trace as the vehicle climbs (+∞ for a
     /// wall or before it is measured).
     face_gradient: f64,
+    /// The x of the last forward hit point.
+    face_last: Option<f64>,
     /// The steady climb rate (m/s) the vehicle can reach (see [`Law::with_vehicle`]).
     climb_capability: f64,
     /// The time (s) from a climb command to the vehicle climbing at its rate.
@@ -242,6 +253,7 @@ impl Law {
             lh_range: None,
             face_anchor: None,
             face_gradient: f64::INFINITY,
+            face_last: None,
             climb_capability: f64::INFINITY,
             climb_lag: 0.0,
             obstacle_climbing: false,
@@ -335,12 +347,20 @@ impl Law {
             self.lf_range = lf;
             self.ls_range = ls;
             self.lh_range = lh;
-            self.track_face(x, z, lf);
+            self.track_face(x, z, lf, speed.abs() * self.climb_lag);
             if let Some(d) = lh {
                 self.seabed_seen.push((x, z - d, Echo::Below));
             }
             if let Some(d) = ls {
-                self.seabed_seen.push((x + s * d, z - s * d, Echo::Below));
+                // A rise steeper than the vehicle can follow, seen by LS below the forward
+                // ray: its top is unknown, up to the vehicle's depth (LF saw nothing there);
+                // descending onto it, the vehicle would meet it before LS saw its top.
+                let kind = if lf.is_none() && self.is_steep(speed) {
+                    Echo::Rise(z - self.guards.seabed_margin)
+                } else {
+                    Echo::Below
+                };
+                self.seabed_seen.push((x + s * d, z - s * d, kind));
             }
             if let Some(d) = lf {
                 // In depth mode any seabed at the vehicle's depth is an obstacle.
@@ -371,11 +391,15 @@ impl Law {
             let floor = |allowance: Option<f64>| {
                 self.seabed_seen
                     .iter()
-                    .filter(|p| p.0 <= x + horizon && (allowance.is_some() || p.2 == Echo::Below))
+                    .filter(|p| {
+                        p.0 <= x + horizon
+                            && (allowance.is_some() || matches!(p.2, Echo::Below | Echo::Rise(_)))
+                    })
                     .map(|p| {
                         let a = allowance.unwrap_or(0.0);
                         match p.2 {
                             Echo::Below => ramp(p, 0.0, near),
+                            Echo::Rise(top) => ramp(p, a.min(top - p.1).max(0.0), near),
                             Echo::Obstacle => ramp(p, a, near),
                             Echo::Forward => ramp(p, 0.0, near).max(ramp(p, a, 0.0)),
                         }
@@ -454,15 +478,29 @@ impl Law {
 
     /// Follows the face the forward echoes trace: each time the vehicle has climbed
     /// [`FACE_RISE`] above the anchor, the gradient from the anchor's hit point to the new
-    /// one (+∞ if the hit point did not recede: a wall); lost with the echo.
-    fn track_face(&mut self, x: f64, z: f64, lf: Option<f64>) {
+    /// one (+∞ if the hit point did not recede: a wall). The face is lost with the echo,
+    /// and starts anew (gradient +∞) where the hit point jumps further than the vehicle
+    /// covers in its climb lag (`near`): the echo has passed over one obstacle's top onto
+    /// another's face (a fin's echo giving way to a shoal's 22 m further read as a 2 % face
+    /// and stopped the climb), or it is an outlier the median filter passed (an anchor on
+    /// one read a 76° flank as a 0.34 gradient).
+    fn track_face(&mut self, x: f64, z: f64, lf: Option<f64>, near: f64) {
         let Some(d) = lf else {
             self.face_anchor = None;
+            self.face_last = None;
             self.face_gradient = f64::INFINITY;
             return;
         };
         let hit = (x + d, z);
+        let jumped = self
+            .face_last
+            .is_some_and(|h| (hit.0 - h).abs() > near.max(FACE_RUN));
+        self.face_last = Some(hit.0);
         match self.face_anchor {
+            Some(_) if jumped => {
+                self.face_anchor = Some(hit);
+                self.face_gradient = f64::INFINITY;
+            }
             Some(a) if z - a.1 < FACE_RISE => {}
             Some(a) => {
                 let run = hit.0 - a.0;
@@ -486,7 +524,13 @@ impl Law {
         let followable =
             |gradient: f64| gradient * speed.abs() <= g.climb_fraction * self.climb_capability;
         let short = d < g.echo_fraction * self.expected_forward_range();
-        !followable(self.seen_gradient()) || (short && !followable(self.face_gradient))
+        self.is_steep(speed) || (short && !followable(self.face_gradient))
+    }
+
+    /// Whether the seabed seen below and ahead (the LH–LS line) rises steeper than the
+    /// vehicle can follow at speed u: gradient·u > `climb_fraction`·capability.
+    fn is_steep(&self, speed: f64) -> bool {
+        self.seen_gradient() * speed.abs() > self.guards.climb_fraction * self.climb_capability
     }
 
     /// The gradient of the seabed seen below and ahead: the line through the LH and LS
