@@ -14,32 +14,36 @@
 //! factor `echo_fraction` — the echo is an obstacle, in both modes and whatever the slope
 //! seen so far (a wall rising from a flat bed is one; the echo of an ordinary slope lies
 //! where the slope says and is not), or where the slope seen is itself steeper than the
-//! vehicle can follow at its speed (`gradient·u > climb_fraction·w_c`). The forward echoes also trace the obstacle's face
-//! as the vehicle climbs: each 0.5 m of climb, the hit point x + d either stays (a wall)
-//! or recedes (a slope of gradient g); a face the vehicle can follow,
-//! `g·u ≤ climb_fraction·w_c`, is left to the field like any slope. An obstacle's top is unknown and may reach the
-//! surface margin, `need = −surface_margin − z` above the vehicle; with the vehicle's
-//! steady climb rate w_c (from the thrust limit and the heave damping,
-//! [`Law::with_vehicle`]) and the time to go `t = d/u − lag` (lag: heave time constant +
-//! `min_time_constant`), the law starts climbing when `t ≤ need/(climb_fraction·w_c)`, at
-//! the rate `need/t` (at most w_c) that gets over the tallest such obstacle in time, and
-//! stops when the echo clears the top; the seabed seen (the LF points counted
+//! vehicle can follow at its speed (`gradient·u > climb_fraction·w_c`). The forward echoes
+//! also trace the obstacle's face as the vehicle climbs: each 0.5 m of climb, the hit point
+//! x + d either stays (a wall) or recedes (a slope of gradient g); a face the vehicle can
+//! follow, `g·u ≤ climb_fraction·w_c`, is left to the field like any slope (a jump of the
+//! hit point, onto another obstacle or an outlier, starts a new face). An obstacle's top is
+//! unknown and may reach the surface margin, `need = −surface_margin − z` above the
+//! vehicle; with the vehicle's steady climb rate w_c (from the thrust limit and the heave
+//! damping, [`Law::with_vehicle`]) and the time to go `t = d/u − lag` (lag: heave time
+//! constant + `min_time_constant`), the law starts climbing when `t ≤
+//! need/(climb_fraction·w_c)`, at the rate `need/t` (at most w_c; at w_c the reference
+//! leads by all of `lead_climb` at once) that gets over the tallest such obstacle in time,
+//! and stops when the echo clears the top; the seabed seen (the LF points counted
 //! `wall_allowance` higher) then keeps the reference `seabed_margin` above the crest.
 //! Starting only when the climb requires it leaves the bottom following over slopes to the
 //! field. An LS echo on a rise steeper than the vehicle can follow, while LF sees nothing,
 //! is a rise whose top is unknown but below the vehicle: the reference does not descend
 //! below the vehicle's depth over it until LS sees its top (a fin or a trench's far wall
 //! met while descending is otherwise seen too late, the LS ray climbing its face only as
-//! fast as the vehicle closes in). The vehicle follows its reference with a lag (`climb_lag`): the seabed seen
-//! within the distance it covers meanwhile, and an obstacle's guessed top, count at full
-//! height; only beyond it does the look-ahead's ramp (`climb_rate`) lower them. Where the
-//! seabed seen leaves less water than both margins, the reference is the middle of the
-//! gap between the surface and the seabed; where a wall guess reaches the surface the
-//! reference stays `seabed_margin` above the seabed known to be there (the LF echoes at
-//! their depth). Where a guard holds the reference, a hold bias ([`Guards::hold_time`])
-//! brings the vehicle itself there, whatever the controller's slow tracking offset. In depth mode every forward echo also asks for the climb of a wall of unknown
-//! top (see [`Guards::wall_allowance`]): the seabed at the vehicle's depth is an obstacle to
-//! depth keeping. Without look-ahead (`lookahead: false`) none of this runs: LH alone, the
+//! fast as the vehicle closes in). The vehicle follows its reference with a lag
+//! (`climb_lag`): the seabed seen within the distance it covers meanwhile, and an
+//! obstacle's guessed top, count at full height; only beyond it does the look-ahead's ramp
+//! (`climb_rate`) lower them. Where the seabed seen leaves less water than both margins,
+//! the reference is the middle of the gap between the surface and the seabed (once that is
+//! above the top guard); where a wall guess reaches the surface the reference stays
+//! `seabed_margin` above the seabed known to be there (the LF echoes at their depth). Where
+//! a guard holds the reference, a hold bias ([`Guards::hold_time`]) brings the vehicle
+//! itself there, whatever the controller's slow tracking offset. In depth mode every
+//! forward echo also asks for the climb of a wall of unknown top (see
+//! [`Guards::wall_allowance`]): the seabed at the vehicle's depth is an obstacle to depth
+//! keeping. Without look-ahead (`lookahead: false`) none of this runs: LH alone, the
 //! paper's method.
 
 use crate::fields::Mode;
@@ -84,8 +88,10 @@ pub struct Guards {
     pub wall_allowance: f64,
     /// A forward (LF) echo is an obstacle where its range is shorter than this fraction of
     /// the range at which the seabed seen below and ahead (LH and LS, extrapolated as a
-    /// straight line) would reach the vehicle's depth (default 0.7: the rest absorbs the
-    /// altimeters' noise over ordinary slopes, where the echo is where the slope says).
+    /// straight line) would reach the vehicle's depth (default 0.8: the rest absorbs the
+    /// altimeters' noise and the curvature of ordinary slopes, where the echo is where the
+    /// slope says; at 0.7 a pinnacle behind a trench's far wall passed for the slope the
+    /// line across the wall predicted, and the vehicle descended into the trench).
     pub echo_fraction: f64,
     /// Fraction of the vehicle's climb capability the obstacle climb is planned with
     /// (default 0.6): the climb starts when, at this fraction, it would only just be in
@@ -125,7 +131,7 @@ impl Default for Guards {
             climb_rate: 0.3,
             wall_allowance: 2.0,
             min_time_constant: 2.0,
-            echo_fraction: 0.7,
+            echo_fraction: 0.8,
             climb_fraction: 0.6,
             wall_climb_rate: 0.7,
             hold_time: 2.0,
@@ -584,6 +590,12 @@ impl Law {
         } else {
             g.lead_up
         };
+        if self.obstacle_climbing && self.rate >= self.climb_capability {
+            // A climb that needs all the vehicle can give: the reference leads by all the
+            // lead allowed at once, not by what its rate has built up (a 33 m climb at
+            // 1.18 m/s otherwise ran at 300 of the 336 N the plan counted on).
+            r = r.max(z + up);
+        }
         r = r.clamp(z - g.lead, z + up);
         // During an obstacle climb the reference may rise to half the surface margin: the
         // vehicle ends a climb still below its reference (the loop's lag), and a climb
@@ -602,8 +614,10 @@ impl Law {
         let soft = self.floor + g.seabed_margin;
         let held = if hard > top {
             // A shoal closer to the surface than both margins: the middle of the gap
-            // between the surface and the seabed seen.
-            r = 0.5 * self.floor_echo.min(0.0);
+            // between the surface and the seabed seen, once it is above the top guard
+            // (before LS has seen the crest, the seabed seen is a point on its face, and
+            // the middle below it took the vehicle down onto the crest).
+            r = (0.5 * self.floor_echo.min(0.0)).max(top);
             true
         } else {
             // A wall guess (LF) that reaches the surface yields to it: the reference stays
