@@ -104,8 +104,10 @@ pub struct Guards {
     /// field: where the field is steeper, the command gain is reduced.
     pub min_time_constant: f64,
     /// With look-ahead, where a guard holds the reference (the surface margin, the seabed
-    /// margin, a narrow gap's middle) the vehicle itself is brought there: the command is
-    /// the guard plus a bias that integrates the vehicle's distance from it, predicted
+    /// margin, a narrow gap's middle), or the vehicle itself is beyond one (below the
+    /// seabed margin or above the surface margin while its reference is free), the vehicle
+    /// is brought there: the command is the reference plus a bias that integrates the
+    /// vehicle's distance from it, predicted
     /// 0.5 s ahead from its heave rate, `db/dt = (guard − z − 0.5·ż)/hold_time` (default
     /// 2 s), while that distance is within `lead`; |b| ≤ `lead`/2; it decays with the same
     /// time constant once no guard holds. A controller whose loop keeps a slow tracking
@@ -630,7 +632,11 @@ impl Law {
                 soft
             };
             let c = r.clamp(bottom, top);
-            std::mem::replace(&mut r, c) != c
+            // A guard holds where it clamps the reference, and where the vehicle itself is
+            // beyond it (after a long climb the loop's slow offset lets it sag below a free
+            // reference too).
+            let beyond = z < bottom || z > top;
+            (std::mem::replace(&mut r, c) != c) || beyond
         };
         self.goal = r;
         if let Some(zp) = self.z_prev {

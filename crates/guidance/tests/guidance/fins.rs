@@ -180,8 +180,11 @@ fn fins_are_passed_with_a_thrust_limit() {
 /// A slope the vehicle can follow is not an obstacle: once the forward echoes, as the
 /// vehicle climbs, trace a face of gradient g with g·u within `climb_fraction` of the
 /// climb capability, the field follows it, without leaping. Measured RMS altitude errors
-/// on the 20° and 30° slopes: 0.64–1.08 m (the law before the change: 0.81–1.70 m; it
-/// also hit the 80° slope at 1 m/s, h_d = 1 m, and at 0.8 m/s, h_d = 0.5 m).
+/// on the 20° and 30° slopes: 0.77–1.22 m (before the face tracking: 0.81–1.70 m, and it
+/// hit the 80° slope at 1 m/s, h_d = 1 m, and at 0.8 m/s, h_d = 0.5 m; 0.77–1.18 m before
+/// the hold bias also acted where the vehicle sags below the seabed margin, which costs
+/// the 30° slope at 1 m/s 0.04 m of RMS and removed 6 of 8 collisions in 50 000 campaign
+/// runs).
 #[test]
 fn slopes_are_followed_and_steep_ones_climbed_safely() {
     for deg in [20.0f64, 30.0, 45.0, 60.0, 80.0] {
@@ -202,7 +205,7 @@ fn slopes_are_followed_and_steep_ones_climbed_safely() {
             );
             assert!(!m.collided && !m.surfaced && !m.z_max_violated, "{m:?}");
             if deg <= 30.0 {
-                assert!(m.rms_target_error < 1.2, "{deg}°: {m:?}");
+                assert!(m.rms_target_error < 1.25, "{deg}°: {m:?}");
             }
         }
     }
