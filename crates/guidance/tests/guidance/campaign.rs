@@ -276,3 +276,39 @@ fn no_runs_is_an_error_naming_the_argument() {
         Err(guidance::Error::Scenario { field: "runs", .. })
     ));
 }
+
+/// Generated cases that once failed, one per class the law was changed for (campaign
+/// seeds 1–5, 10 000 runs each), each avoidable and now flown without touching the seabed
+/// or the surface: descending onto a fin or a trench's far wall whose top is below the
+/// forward ray (6761932729307142, 1370757831128030, 5219438881617439); a face measured
+/// across a jump of the forward hit point (17263371959382: an outlier anchor on a 76°
+/// flank); a pinnacle behind a trench's far wall taken for a slope (1398325508699988); a
+/// 33 m climb at 1.18 m/s planned at the capability (2058332065136052); a narrow shoal
+/// whose middle was taken below the top guard (8865788948442252); the vehicle sagging
+/// below a free reference over a crest after a long climb (185396077650805,
+/// 6368357125128068, 6912261755762764).
+#[test]
+fn the_cases_that_taught_the_law_fly_safely() {
+    let k = paper_k();
+    let seeds = [
+        6761932729307142u64,
+        1370757831128030,
+        5219438881617439,
+        17263371959382,
+        1398325508699988,
+        2058332065136052,
+        8865788948442252,
+        185396077650805,
+        6368357125128068,
+        6912261755762764,
+    ];
+    for seed in seeds {
+        let s = generate(seed, &k).unwrap().scenario;
+        assert_eq!(feasibility(&s), Feasibility::Avoidable, "seed {seed}");
+        let m = guidance::simulate(&s).unwrap().metrics;
+        assert!(
+            !m.collided && !m.surfaced && !m.z_max_violated,
+            "seed {seed}: {m:?}"
+        );
+    }
+}
