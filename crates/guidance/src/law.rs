@@ -48,7 +48,9 @@
 
 use crate::fields::Mode;
 use crate::sensors::Readings;
+use crate::slow_modes::SlowModes;
 use crate::HeaveModel;
+use lti::StateSpace;
 
 /// Guards and look-ahead settings.
 #[derive(Clone, Debug, PartialEq)]
@@ -109,11 +111,11 @@ pub struct Guards {
     /// is brought there: the command is the reference plus a bias that integrates the
     /// vehicle's distance from it, predicted
     /// 0.5 s ahead from its heave rate, `db/dt = (guard − z − 0.5·ż)/hold_time` (default
-    /// 2 s), while that distance is within `lead`; |b| ≤ `lead`/2; it decays with the same
-    /// time constant once no guard holds. A controller whose loop keeps a slow tracking
-    /// offset would otherwise hold the vehicle short of the guard: the paper's K has a lag
-    /// dipole (a pole at −0.0099 and a zero at −0.0015 rad/s), and after a long climb its
-    /// vehicle stays 0.3–1 m below a reference that has stopped, for minutes.
+    /// 2 s), while that distance is within `lead`; |b| ≤ `lead`/4; it decays with the same
+    /// time constant once no guard holds. It takes out the loop's short lag at a guard;
+    /// the slow offset of a controller's lag dipole (the paper's K: a pole at −0.0099 and
+    /// a zero at −0.0015 rad/s, 0.3–1 m for minutes after a long climb) is cancelled
+    /// separately (see [`Law::with_loop`]).
     pub hold_time: f64,
 }
 
@@ -141,6 +143,10 @@ impl Default for Guards {
     }
 }
 
+/// The hold bias's bound, as a fraction of `lead`: with the controller's slow modes
+/// compensated (see [`Law::with_loop`]) what is left is the loop's short lag; a larger
+/// bound lifted the vehicle into the surface over narrow passages.
+const HOLD_BIAS_CAP: f64 = 0.25;
 /// How far ahead (s) the hold bias predicts the vehicle's distance from a guard.
 const HOLD_LEAD: f64 = 0.5;
 /// Time constant (s) of the filter on the measured depth's rate.
@@ -230,6 +236,8 @@ pub struct Law {
     climb_lag: f64,
     /// Whether the last update asked for an obstacle climb.
     obstacle_climbing: bool,
+    /// The controller's slow modes (see [`Law::with_loop`]).
+    slow: Option<SlowModes>,
     /// The last measured depth given to [`Law::advance`].
     z_prev: Option<f64>,
     /// The heave rate ż estimated from the measured depth (low-passed over
@@ -265,6 +273,7 @@ impl Law {
             climb_capability: f64::INFINITY,
             climb_lag: 0.0,
             obstacle_climbing: false,
+            slow: None,
             z_prev: None,
             heave_rate: 0.0,
         }
@@ -309,6 +318,38 @@ impl Law {
         };
         self.climb_lag = if tau.is_finite() { tau } else { 0.0 } + self.guards.min_time_constant;
         self
+    }
+
+    /// The law told the controller that flies its reference (from e = z_ref − z to the
+    /// thrust): with look-ahead, the reference then carries the offset that cancels the
+    /// thrust of the controller's slow modes, real stable poles slower than
+    /// `1/(10·climb_lag)` (see the module `slow_modes`). The paper's K has one at
+    /// −0.0099 rad/s: after a long climb it holds the vehicle 0.3–1 m below its reference
+    /// for minutes; with the offset the loop tracks as without that mode. A controller
+    /// without slow modes (a PID) is flown as given. Call after [`Law::with_vehicle`].
+    ///
+    /// ```
+    /// use guidance::{DepthMode, Guards, Law, Mode};
+    /// let k = lti::tf(&[1078.17, 3911.77, 2765.90, 4.03088],
+    ///                 &[1.0, 7.72212, 24.5783, 30.7526, 0.305075])?.to_ss()?;
+    /// let law = Law::new(Mode::Depth(DepthMode::default()), Guards::default(), true, -5.0)
+    ///     .with_loop(&k);
+    /// assert!(law.compensates_slow_modes());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn with_loop(mut self, controller: &StateSpace) -> Self {
+        let corner = if self.climb_lag > 0.0 {
+            0.1 / self.climb_lag
+        } else {
+            0.0
+        };
+        self.slow = SlowModes::of(controller, corner);
+        self
+    }
+
+    /// Whether the reference carries the offset of the controller's slow modes.
+    pub fn compensates_slow_modes(&self) -> bool {
+        self.lookahead && self.slow.is_some()
     }
 
     /// The steady climb rate (m/s) the law plans obstacle climbs with (before
@@ -647,19 +688,27 @@ impl Law {
         // The distance predicted HOLD_LEAD ahead: a vehicle still closing on the guard
         // is a transient, not an offset.
         self.bias = self.hold_bias(held, r - z - HOLD_LEAD * self.heave_rate, dt);
-        self.z_ref = r + self.bias;
+        // The controller's slow modes integrate the error it saw over the step.
+        let slow = match self.slow.as_mut() {
+            Some(m) => {
+                m.step(self.z_ref - z, dt);
+                m.offset()
+            }
+            None => 0.0,
+        };
+        self.z_ref = r + self.bias + slow;
     }
 
     /// The hold bias after dt (see [`Guards::hold_time`]): while a guard holds the goal and
     /// the vehicle's predicted distance `error` from it is within `lead` (`lead_climb`
     /// during an obstacle climb),
-    /// `db/dt = error/hold_time`, |b| ≤ `lead`/2 (a climb still further away is a
+    /// `db/dt = error/hold_time`, |b| ≤ `lead`/4 (a climb still further away is a
     /// transient, not an offset); held once the vehicle is further away; decaying with
     /// `hold_time` once no guard holds.
     fn hold_bias(&self, held: bool, error: f64, dt: f64) -> f64 {
         let g = &self.guards;
         let k = (dt / g.hold_time).min(1.0);
-        let half = 0.5 * g.lead;
+        let cap = HOLD_BIAS_CAP * g.lead;
         // During an obstacle climb the vehicle may be as far behind as the climb's lead.
         let reach = if self.obstacle_climbing {
             g.lead_climb.max(g.lead)
@@ -669,7 +718,7 @@ impl Law {
         if !held {
             self.bias * (1.0 - k)
         } else if error.abs() < reach {
-            (self.bias + k * error).clamp(-half, half)
+            (self.bias + k * error).clamp(-cap, cap)
         } else {
             self.bias
         }

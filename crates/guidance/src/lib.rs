@@ -96,6 +96,7 @@ pub mod sampled;
 mod seabed;
 pub mod sensors;
 mod sim;
+mod slow_modes;
 
 pub use campaign::{campaign, feasibility, Campaign, Case, Feasibility, Feature};
 pub use controller::Pid;

@@ -160,6 +160,8 @@ pub(crate) struct Discrete {
     pub per: usize,
     /// The thrust held since the last sample (N).
     pub u: f64,
+    /// The discrete controller flown.
+    pub controller: StateSpace,
 }
 
 impl Discrete {
@@ -178,6 +180,7 @@ impl Discrete {
             next: vec![0.0; n],
             per: ((t / s.dt).round() as usize).max(1),
             u: 0.0,
+            controller: k,
         }))
     }
 

@@ -394,7 +394,8 @@ pub fn simulate(s: &Scenario) -> Result<SimResult> {
     let mut rng_dist = Rng::new(s.disturbance.seed);
     let (x0, z0) = s.start;
     let mut law = Law::new(s.mode.clone(), s.guards.clone(), s.lookahead, z0)
-        .with_vehicle(&s.model, s.thrust_limit);
+        .with_vehicle(&s.model, s.thrust_limit)
+        .with_loop(sampled.as_ref().map_or(k, |d| &d.controller));
     // State: [w, z, x_K].
     let mut st = vec![0.0; 2 + nk];
     st[1] = z0;

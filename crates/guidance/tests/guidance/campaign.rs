@@ -286,7 +286,9 @@ fn no_runs_is_an_error_naming_the_argument() {
 /// 33 m climb at 1.18 m/s planned at the capability (2058332065136052); a narrow shoal
 /// whose middle was taken below the top guard (8865788948442252); the vehicle sagging
 /// below a free reference over a crest after a long climb (185396077650805,
-/// 6368357125128068, 6912261755762764).
+/// 6368357125128068, 6912261755762764); passages 1–2 cm deeper than the hull, with
+/// altimeter noise, crossed too low while the controller's slow mode held the vehicle
+/// below its reference (4195854957272951, 6508722685096077).
 #[test]
 fn the_cases_that_taught_the_law_fly_safely() {
     let k = paper_k();
@@ -301,6 +303,8 @@ fn the_cases_that_taught_the_law_fly_safely() {
         185396077650805,
         6368357125128068,
         6912261755762764,
+        4195854957272951,
+        6508722685096077,
     ];
     for seed in seeds {
         let s = generate(seed, &k).unwrap().scenario;
