@@ -10,13 +10,15 @@
 //! (DC gain 89.9 N/m) only balances 0.74 m below the reference. Adding
 //! `b = −Σ rᵢ·xᵢ / K_fast(0)` to the reference cancels that thrust at low frequency: the
 //! loop tracks as with K_fast alone. With b in e the slow states obey
-//! `ẋᵢ = pᵢ·xᵢ + e₀ − rᵢ·xᵢ/K_fast(0)` (one mode: the pole moves to the zero of the dipole,
-//! −0.0015 rad/s for the paper's K), stable whenever the dipole's zero is.
+//! `ẋ = p·x + e₀ − 𝟙·Σ rⱼ·xⱼ/K_fast(0)`: the poles move to the zeros of the low-frequency
+//! part of K (one mode: the dipole's zero, −0.0015 rad/s for the paper's K).
 //!
 //! Controllers without such modes (a PID's integrator is at 0 and is not slow in this
-//! sense, its filter pole is fast), complex slow pairs and controllers whose K_fast(0) is
-//! not a finite positive gain are left alone.
+//! sense, its filter pole is fast), complex slow pairs, controllers whose K_fast(0) is
+//! not a finite positive gain and controllers whose low-frequency zeros are not all in the
+//! left half plane (the compensation would drift) are left alone.
 
+use faer::Mat;
 use lti::{c64, FreqEvaluator, StateSpace};
 
 /// The slow modes of a controller and their states.
@@ -70,14 +72,13 @@ impl SlowModes {
             residues.push(r);
         }
         let fast_dc = at(0.0)? + slow.iter().zip(&residues).map(|(p, r)| r / p).sum::<f64>();
-        (fast_dc.is_finite() && fast_dc > 0.0 && residues.iter().all(|r| r.is_finite())).then(
-            || Self {
-                x: vec![0.0; slow.len()],
-                poles: slow,
-                residues,
-                fast_dc,
-            },
-        )
+        let valid = fast_dc.is_finite() && fast_dc > 0.0 && residues.iter().all(|r| r.is_finite());
+        (valid && compensated_is_stable(&slow, &residues, fast_dc)?).then(|| Self {
+            x: vec![0.0; slow.len()],
+            poles: slow,
+            residues,
+            fast_dc,
+        })
     }
 
     /// Advances the states by dt with the tracking error e held (exact for the leak).
@@ -93,6 +94,26 @@ impl SlowModes {
         let u: f64 = self.x.iter().zip(&self.residues).map(|(x, r)| r * x).sum();
         -u / self.fast_dc
     }
+}
+
+/// Whether the slow states stay bounded once their offset is in the error they integrate:
+/// `ẋ = (diag(p) − 𝟙·rᵀ/K_fast(0))·x + e₀`, whose eigenvalues are the zeros of the
+/// low-frequency part `K_fast(0) + Σ rᵢ/(s − pᵢ)` of K. A slow zero in the right half
+/// plane would make the compensation drift without bound: such a controller is left alone.
+fn compensated_is_stable(poles: &[f64], residues: &[f64], fast_dc: f64) -> Option<bool> {
+    let n = poles.len();
+    let a = Mat::from_fn(n, n, |i, j| {
+        let diag = if i == j { poles[i] } else { 0.0 };
+        diag - residues[j] / fast_dc
+    });
+    let drift = lti::ss(
+        a.as_ref(),
+        Mat::<f64>::zeros(n, 1).as_ref(),
+        Mat::<f64>::zeros(1, n).as_ref(),
+        Mat::<f64>::zeros(1, 1).as_ref(),
+    )
+    .ok()?;
+    Some(lti::poles(&drift).ok()?.iter().all(|p| p.re < 0.0))
 }
 
 #[cfg(test)]
@@ -135,6 +156,22 @@ mod tests {
         let u_slow = m.residues[0] * m.x[0];
         assert!((m.fast_dc * m.offset() + u_slow).abs() < 1e-9);
         assert!(m.offset() > 0.8, "{}", m.offset());
+    }
+
+    #[test]
+    fn a_slow_zero_in_the_right_half_plane_is_left_alone() {
+        // K = 10 − 0.2/(s + 0.01): K_fast(0) = 10, the low-frequency zero at
+        // −0.01 + 0.02 > 0; the compensation would drift, so there is none.
+        let k = lti::tf(&[10.0, 0.1 - 0.2], &[1.0, 0.01])
+            .and_then(|t| t.to_ss())
+            .unwrap();
+        assert!(SlowModes::of(&k, 1.0 / 30.0).is_none());
+        // With the residue halved the zero is at the origin's left: compensated.
+        let k = lti::tf(&[10.0, 0.1 - 0.05], &[1.0, 0.01])
+            .and_then(|t| t.to_ss())
+            .unwrap();
+        let m = SlowModes::of(&k, 1.0 / 30.0).unwrap();
+        assert!((m.residues[0] + 0.05).abs() < 1e-9 && (m.fast_dc - 10.0).abs() < 1e-9);
     }
 
     #[test]
