@@ -40,7 +40,8 @@
 //! above the top guard); where a wall guess reaches the surface the reference stays
 //! `seabed_margin` above the seabed known to be there (the LF echoes at their depth). Where
 //! a guard holds the reference, a hold bias ([`Guards::hold_time`]) brings the vehicle
-//! itself there, whatever the controller's slow tracking offset. In depth mode every
+//! itself there, and the offset of the controller's slow modes is cancelled in the
+//! reference ([`Law::with_loop`]). In depth mode every
 //! forward echo also asks for the climb of a wall of unknown top (see
 //! [`Guards::wall_allowance`]): the seabed at the vehicle's depth is an obstacle to depth
 //! keeping. Without look-ahead (`lookahead: false`) none of this runs: LH alone, the

@@ -180,7 +180,8 @@ fn fins_are_passed_with_a_thrust_limit() {
 /// A slope the vehicle can follow is not an obstacle: once the forward echoes, as the
 /// vehicle climbs, trace a face of gradient g with g·u within `climb_fraction` of the
 /// climb capability, the field follows it, without leaping. Measured RMS altitude errors
-/// on the 20° and 30° slopes: 0.77–1.22 m (before the face tracking: 0.81–1.70 m, and it
+/// on the 20° and 30° slopes: 0.77–1.19 m (0.77–1.22 m before the controller's slow mode
+/// was cancelled in the reference; before the face tracking: 0.81–1.70 m, and it
 /// hit the 80° slope at 1 m/s, h_d = 1 m, and at 0.8 m/s, h_d = 0.5 m; 0.77–1.18 m before
 /// the hold bias also acted where the vehicle sags below the seabed margin, which costs
 /// the 30° slope at 1 m/s 0.04 m of RMS and removed 6 of 8 collisions in 50 000 campaign
