@@ -41,7 +41,10 @@
 //! `seabed_margin` above the seabed known to be there (the LF echoes at their depth). Where
 //! a guard holds the reference, a hold bias ([`Guards::hold_time`]) brings the vehicle
 //! itself there, and the offset of the controller's slow modes is cancelled in the
-//! reference ([`Law::with_loop`]). In depth mode every
+//! reference ([`Law::with_loop`]). A descent slows as it nears `seabed_margin` above the
+//! seabed seen: the reference leads it down by at most half the height left (a step just
+//! below the forward ray is seen by LS only about one altitude ahead, and the vehicle
+//! must stop in that distance). In depth mode every
 //! forward echo also asks for the climb of a wall of unknown top (see
 //! [`Guards::wall_allowance`]): the seabed at the vehicle's depth is an obstacle to depth
 //! keeping. Without look-ahead (`lookahead: false`) none of this runs: LH alone, the
@@ -60,7 +63,8 @@ pub struct Guards {
     pub rho_min: f64,
     /// Bound on |dz_ref/dt| (m/s).
     pub rate_limit: f64,
-    /// Bound on z − z_ref (m): how far the reference may lead the vehicle downwards.
+    /// Bound on z − z_ref (m): how far the reference may lead the vehicle downwards
+    /// (with look-ahead, less near the seabed seen: see the module doc).
     pub lead: f64,
     /// Bound on z_ref − z (m) upwards: climbing away from the seabed may lead further.
     pub lead_up: f64,
@@ -150,6 +154,14 @@ impl Default for Guards {
 const HOLD_BIAS_CAP: f64 = 0.25;
 /// How far ahead (s) the hold bias predicts the vehicle's distance from a guard.
 const HOLD_LEAD: f64 = 0.5;
+/// The fraction of its height above the margin depth (floor + seabed_margin) a descent's
+/// reference may lead the vehicle by (see [`Law::descent_lead`]). With 1 the reference
+/// jumps to the margin depth; seed 11 of the campaign showed a descent at 0.4–0.5 m/s
+/// toward a stair that LS saw only 1.3 m ahead grazing its corner.
+const DESCENT_APPROACH: f64 = 0.5;
+/// The least downward lead (m), so that a vehicle at its margin depth still follows a
+/// seabed that falls away.
+const DESCENT_LEAD_MIN: f64 = 0.025;
 /// Time constant (s) of the filter on the measured depth's rate.
 const HEAVE_RATE_FILTER: f64 = 0.5;
 
@@ -616,6 +628,21 @@ impl Law {
         }
     }
 
+    /// How far below the vehicle the reference may lead: `lead`, but with the look-ahead
+    /// on at most [`DESCENT_APPROACH`]·(z − floor − seabed_margin), and never less than
+    /// [`DESCENT_LEAD_MIN`]. A descent thus slows as it nears the margin depth over the
+    /// seabed seen, as an approach with the loop's lag as time constant: a face higher than
+    /// the margin just below LF's horizontal ray is seen by LS only about one altitude
+    /// ahead, and the vehicle must be able to stop its descent and climb in that distance.
+    fn descent_lead(&self, z: f64) -> f64 {
+        let g = &self.guards;
+        if !(self.lookahead && self.floor.is_finite()) {
+            return g.lead;
+        }
+        let approach = DESCENT_APPROACH * (z - self.floor - g.seabed_margin);
+        g.lead.min(approach.max(DESCENT_LEAD_MIN))
+    }
+
     /// The held reference rate dz_ref/dt (m/s).
     pub fn rate(&self) -> f64 {
         self.rate
@@ -640,7 +667,7 @@ impl Law {
             // 1.18 m/s otherwise ran at 300 of the 336 N the plan counted on).
             r = r.max(z + up);
         }
-        r = r.clamp(z - g.lead, z + up);
+        r = r.clamp(z - self.descent_lead(z), z + up);
         // During an obstacle climb the reference may rise to half the surface margin: the
         // vehicle ends a climb still below its reference (the loop's lag), and a climb
         // planned to stop at the margin arrives short of crests just below it.

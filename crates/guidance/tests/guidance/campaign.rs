@@ -288,7 +288,9 @@ fn no_runs_is_an_error_naming_the_argument() {
 /// below a free reference over a crest after a long climb (185396077650805,
 /// 6368357125128068, 6912261755762764); passages 1–2 cm deeper than the hull, with
 /// altimeter noise, crossed too low while the controller's slow mode held the vehicle
-/// below its reference (4195854957272951, 6508722685096077).
+/// below its reference (4195854957272951, 6508722685096077); a fast descent from a shoal
+/// onto a staircase whose next step, below the forward ray, the slant altimeter saw too
+/// late to stop (2175538333023244, campaign seed 11).
 #[test]
 fn the_cases_that_taught_the_law_fly_safely() {
     let k = paper_k();
@@ -305,6 +307,7 @@ fn the_cases_that_taught_the_law_fly_safely() {
         6912261755762764,
         4195854957272951,
         6508722685096077,
+        2175538333023244,
     ];
     for seed in seeds {
         let s = generate(seed, &k).unwrap().scenario;
