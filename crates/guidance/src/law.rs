@@ -30,9 +30,10 @@
 //! Starting only when the climb requires it leaves the bottom following over slopes to the
 //! field. An LS echo on a rise steeper than the vehicle can follow, while LF sees nothing,
 //! is a rise whose top is unknown but below the vehicle: the reference does not descend
-//! below the vehicle's depth over it until LS sees its top (a fin or a trench's far wall
-//! met while descending is otherwise seen too late, the LS ray climbing its face only as
-//! fast as the vehicle closes in). The vehicle follows its reference with a lag
+//! below the vehicle's depth over it — raised by the vehicle's descent rate times the
+//! climb lag, the depth it would otherwise go on down by — until LS sees its top (a fin or
+//! a trench's far wall met while descending is otherwise seen too late, the LS ray
+//! climbing its face only as fast as the vehicle closes in). The vehicle follows its reference with a lag
 //! (`climb_lag`): the seabed seen within the distance it covers meanwhile, and an
 //! obstacle's guessed top, count at full height; only beyond it does the look-ahead's ramp
 //! (`climb_rate`) lower them. Where the seabed seen leaves less water than both margins,
@@ -416,9 +417,13 @@ impl Law {
             if let Some(d) = ls {
                 // A rise steeper than the vehicle can follow, seen by LS below the forward
                 // ray: its top is unknown, up to the vehicle's depth (LF saw nothing there);
-                // descending onto it, the vehicle would meet it before LS saw its top.
+                // descending onto it, the vehicle would meet it before LS saw its top. A
+                // descending vehicle goes on down for about the loop's lag after its
+                // reference stops: the reference is held that much higher, so that the
+                // vehicle stops where it is.
+                let overshoot = (-self.heave_rate).max(0.0) * self.climb_lag;
                 let kind = if lf.is_none() && self.is_steep(speed) {
-                    Echo::Rise(z - self.guards.seabed_margin)
+                    Echo::Rise(z - self.guards.seabed_margin + overshoot)
                 } else {
                     Echo::Below
                 };
