@@ -18,7 +18,8 @@
 //! also trace the obstacle's face as the vehicle climbs: each 0.5 m of climb, the hit point
 //! x + d either stays (a wall) or recedes (a slope of gradient g); a face the vehicle can
 //! follow, `g·u ≤ climb_fraction·w_c`, is left to the field like any slope (a jump of the
-//! hit point, onto another obstacle or an outlier, starts a new face). An obstacle's top is
+//! hit point, onto another obstacle or an outlier, starts a new face); one it cannot follow
+//! stays an obstacle even where the seabed seen would predict the echo. An obstacle's top is
 //! unknown and may reach the surface margin, `need = −surface_margin − z` above the
 //! vehicle; with the vehicle's steady climb rate w_c (from the thrust limit and the heave
 //! damping, [`Law::with_vehicle`]) and the time to go `t = d/u − lag` (lag: heave time
@@ -242,6 +243,9 @@ pub struct Law {
     /// The gradient of the face the forward echoes trace as the vehicle climbs (+∞ for a
     /// wall or before it is measured).
     face_gradient: f64,
+    /// Whether `face_gradient` was measured (over a climb of [`FACE_RISE`]) on the face
+    /// echoed now.
+    face_measured: bool,
     /// The x of the last forward hit point.
     face_last: Option<f64>,
     /// The steady climb rate (m/s) the vehicle can reach (see [`Law::with_vehicle`]).
@@ -283,6 +287,7 @@ impl Law {
             lh_range: None,
             face_anchor: None,
             face_gradient: f64::INFINITY,
+            face_measured: false,
             face_last: None,
             climb_capability: f64::INFINITY,
             climb_lag: 0.0,
@@ -556,6 +561,7 @@ impl Law {
             self.face_anchor = None;
             self.face_last = None;
             self.face_gradient = f64::INFINITY;
+            self.face_measured = false;
             return;
         };
         let hit = (x + d, z);
@@ -567,6 +573,7 @@ impl Law {
             Some(_) if jumped => {
                 self.face_anchor = Some(hit);
                 self.face_gradient = f64::INFINITY;
+                self.face_measured = false;
             }
             Some(a) if z - a.1 < FACE_RISE => {}
             Some(a) => {
@@ -576,6 +583,7 @@ impl Law {
                 } else {
                     f64::INFINITY
                 };
+                self.face_measured = true;
                 self.face_anchor = Some(hit);
             }
             None => self.face_anchor = Some(hit),
@@ -586,12 +594,15 @@ impl Law {
     /// so far, continuing as seen, would be (by `echo_fraction` of the LH–LS line's
     /// range), whatever its slope — unless the echoes, as the vehicle climbed, traced a
     /// face the vehicle can follow at speed u: gradient·u ≤ `climb_fraction`·capability.
+    /// A face the echoes traced that the vehicle cannot follow is an obstacle even where
+    /// the seabed seen predicts the echo: an LH–LS line across a trench's far wall is a
+    /// slope that continues to a pinnacle behind it, and the climb it started stopped.
     fn is_obstacle(&self, d: f64, speed: f64) -> bool {
         let g = &self.guards;
         let followable =
             |gradient: f64| gradient * speed.abs() <= g.climb_fraction * self.climb_capability;
         let short = d < g.echo_fraction * self.expected_forward_range();
-        self.is_steep(speed) || (short && !followable(self.face_gradient))
+        self.is_steep(speed) || ((short || self.face_measured) && !followable(self.face_gradient))
     }
 
     /// Whether the seabed seen below and ahead (the LH–LS line) rises steeper than the
