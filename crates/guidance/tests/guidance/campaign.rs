@@ -290,7 +290,12 @@ fn no_runs_is_an_error_naming_the_argument() {
 /// altimeter noise, crossed too low while the controller's slow mode held the vehicle
 /// below its reference (4195854957272951, 6508722685096077); a fast descent from a shoal
 /// onto a staircase whose next step, below the forward ray, the slant altimeter saw too
-/// late to stop (2175538333023244, campaign seed 11).
+/// late to stop (2175538333023244, campaign seed 11; 1458493989455053, seed 16); a slow
+/// descent onto a step whose top was 0.13 m below the vehicle, which went on down for the
+/// loop's lag after the slant altimeter saw the face (8288452122246822, seed 16); a climb
+/// towards a pinnacle 0.59 m below the surface stopped because the LH–LS line across a
+/// trench's far wall predicted the echo, though the face it traced was a wall
+/// (3220121808891769, seed 16).
 #[test]
 fn the_cases_that_taught_the_law_fly_safely() {
     let k = paper_k();
@@ -308,6 +313,9 @@ fn the_cases_that_taught_the_law_fly_safely() {
         4195854957272951,
         6508722685096077,
         2175538333023244,
+        1458493989455053,
+        8288452122246822,
+        3220121808891769,
     ];
     for seed in seeds {
         let s = generate(seed, &k).unwrap().scenario;
