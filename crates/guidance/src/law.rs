@@ -19,8 +19,8 @@
 //! x + d either stays (a wall) or recedes (a slope of gradient g); a face the vehicle can
 //! follow, `g·u ≤ climb_fraction·w_c`, is left to the field like any slope (a jump of the
 //! hit point, onto another obstacle or an outlier, starts a new face); one it cannot follow
-//! stays an obstacle even where the seabed seen would predict the echo. An obstacle's top is
-//! unknown and may reach the surface margin, `need = −surface_margin − z` above the
+//! stays an obstacle even where the seabed seen would predict the echo. An obstacle's top
+//! is unknown and may reach the surface margin, `need = −surface_margin − z` above the
 //! vehicle; with the vehicle's steady climb rate w_c (from the thrust limit and the heave
 //! damping, [`Law::with_vehicle`]) and the time to go `t = d/u − lag` (lag: heave time
 //! constant + `min_time_constant`), the law starts climbing when `t ≤
@@ -34,10 +34,10 @@
 //! below the vehicle's depth over it — raised by the vehicle's descent rate times the
 //! climb lag, the depth it would otherwise go on down by — until LS sees its top (a fin or
 //! a trench's far wall met while descending is otherwise seen too late, the LS ray
-//! climbing its face only as fast as the vehicle closes in). The vehicle follows its reference with a lag
-//! (`climb_lag`): the seabed seen within the distance it covers meanwhile, and an
-//! obstacle's guessed top, count at full height; only beyond it does the look-ahead's ramp
-//! (`climb_rate`) lower them. Where the seabed seen leaves less water than both margins,
+//! climbing its face only as fast as the vehicle closes in). The vehicle follows its
+//! reference with a lag (`climb_lag`): the seabed seen within the distance it covers
+//! meanwhile, and an obstacle's guessed top, count at full height; only beyond it does the
+//! look-ahead's ramp (`climb_rate`) lower them. Where the seabed seen leaves less water than both margins,
 //! the reference is the middle of the gap between the surface and the seabed (once that is
 //! above the top guard); where a wall guess reaches the surface the reference stays
 //! `seabed_margin` above the seabed known to be there (the LF echoes at their depth). Where
@@ -240,12 +240,9 @@ pub struct Law {
     lh_range: Option<f64>,
     /// The forward hit point (x + LF, z) the face gradient is measured from.
     face_anchor: Option<(f64, f64)>,
-    /// The gradient of the face the forward echoes trace as the vehicle climbs (+∞ for a
-    /// wall or before it is measured).
-    face_gradient: f64,
-    /// Whether `face_gradient` was measured (over a climb of [`FACE_RISE`]) on the face
-    /// echoed now.
-    face_measured: bool,
+    /// The gradient of the face the forward echoes trace as the vehicle climbs, once
+    /// measured over a climb of [`FACE_RISE`] (+∞ for a wall; `None` before).
+    face_gradient: Option<f64>,
     /// The x of the last forward hit point.
     face_last: Option<f64>,
     /// The steady climb rate (m/s) the vehicle can reach (see [`Law::with_vehicle`]).
@@ -286,8 +283,7 @@ impl Law {
             ls_range: None,
             lh_range: None,
             face_anchor: None,
-            face_gradient: f64::INFINITY,
-            face_measured: false,
+            face_gradient: None,
             face_last: None,
             climb_capability: f64::INFINITY,
             climb_lag: 0.0,
@@ -426,8 +422,8 @@ impl Law {
                 // descending vehicle goes on down for about the loop's lag after its
                 // reference stops: the reference is held that much higher, so that the
                 // vehicle stops where it is.
-                let overshoot = (-self.heave_rate).max(0.0) * self.climb_lag;
                 let kind = if lf.is_none() && self.is_steep(speed) {
+                    let overshoot = (-self.heave_rate).max(0.0) * self.climb_lag;
                     Echo::Rise(z - self.guards.seabed_margin + overshoot)
                 } else {
                     Echo::Below
@@ -560,8 +556,7 @@ impl Law {
         let Some(d) = lf else {
             self.face_anchor = None;
             self.face_last = None;
-            self.face_gradient = f64::INFINITY;
-            self.face_measured = false;
+            self.face_gradient = None;
             return;
         };
         let hit = (x + d, z);
@@ -572,18 +567,16 @@ impl Law {
         match self.face_anchor {
             Some(_) if jumped => {
                 self.face_anchor = Some(hit);
-                self.face_gradient = f64::INFINITY;
-                self.face_measured = false;
+                self.face_gradient = None;
             }
             Some(a) if z - a.1 < FACE_RISE => {}
             Some(a) => {
                 let run = hit.0 - a.0;
-                self.face_gradient = if run > FACE_RUN {
+                self.face_gradient = Some(if run > FACE_RUN {
                     (z - a.1) / run
                 } else {
                     f64::INFINITY
-                };
-                self.face_measured = true;
+                });
                 self.face_anchor = Some(hit);
             }
             None => self.face_anchor = Some(hit),
@@ -602,7 +595,8 @@ impl Law {
         let followable =
             |gradient: f64| gradient * speed.abs() <= g.climb_fraction * self.climb_capability;
         let short = d < g.echo_fraction * self.expected_forward_range();
-        self.is_steep(speed) || ((short || self.face_measured) && !followable(self.face_gradient))
+        let unfollowable = !followable(self.face_gradient.unwrap_or(f64::INFINITY));
+        self.is_steep(speed) || ((short || self.face_gradient.is_some()) && unfollowable)
     }
 
     /// Whether the seabed seen below and ahead (the LH–LS line) rises steeper than the
